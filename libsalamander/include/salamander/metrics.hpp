@@ -1,0 +1,70 @@
+#pragma once
+/// @file metrics.hpp  The trial metrics: one definition, used by the simulator, the log analysis
+/// and the tests. Computed from a vector of Sample only (no Simbody). Definitions: docs/metrics.md.
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "salamander/sample.hpp"
+
+namespace salamander {
+
+/// A trunk segment counts as upright while the world z-component of its dorsal axis is at
+/// least cos(45 deg).
+inline constexpr double kUprightMinDorsalZ = 0.70710678118654752440;
+/// "forward" needs a mean x-speed over the window of at least this many body lengths per second.
+inline constexpr double kForwardMinSpeedBl = 0.1;
+/// Tolerance on time comparisons (window edges, cycle boundaries), s.
+inline constexpr double kMetricsTimeEps = 1e-9;
+/// Horizontal displacements shorter than this have no direction (heading), m.
+inline constexpr double kMetricsMinDisplacement = 1e-9;
+/// Below this distance the cost of transport is undefined (NaN), m.
+inline constexpr double kMetricsMinDistance = 1e-6;
+
+/// What ComputeMetrics needs to know besides the samples.
+struct MetricsOptions {
+  double cycle_period_s = 0;        ///< gait cycle period T, s; <= 0: unknown, 1 s windows are used
+  bool on_ground = true;            ///< false in water: no gait metrics, no ground-clearance check
+  double body_length_m = 0.216;     ///< body length used for BL/s, m
+  double total_mass_kg = 0.03814;   ///< mass for the cost of transport, kg
+  double gravity_m_s2 = 9.81;       ///< |g| for the cost of transport, m/s^2
+  double stimulation_end_s = -1;    ///< > 0 (turning trials): heading is taken over the last full
+                                    ///< cycle ending at or before this time
+};
+
+/// The metrics of one trial. Doubles that cannot be defined are NaN.
+struct Metrics {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  double window_start_s = 0;   ///< start of the cycle window used by the cycle metrics, s
+  double window_end_s = 0;     ///< end of that window, s (samples in [start, end) are counted)
+  double distance_m = 0;       ///< horizontal COM displacement, first to last sample, m
+  double speed_m_s = kNaN;     ///< horizontal COM displacement over the window / its length, m/s
+  double speed_bl_s = kNaN;    ///< speed_m_s / body length, BL/s
+  double heading_change_deg = kNaN;  ///< unwrapped direction of locomotion from +x, deg, left > 0
+  bool upright = true;         ///< trunk never tilted past 45 deg (and, on ground, never below z=0)
+  bool forward = false;        ///< window x-speed >= 0.1 BL/s
+  bool has_gait = false;       ///< false in water: duty_factor, support_fraction, stance/swing NaN
+  std::array<double, 4> duty_factor{kNaN, kNaN, kNaN, kNaN};  ///< per limb (lf, rf, lh, rh), [0, 1]
+  std::array<double, 5> support_fraction{kNaN, kNaN, kNaN, kNaN, kNaN};  ///< n = 0..4 feet down
+  std::array<double, 4> stance_s{kNaN, kNaN, kNaN, kNaN};  ///< mean stance duration per limb, s
+  std::array<double, 4> swing_s{kNaN, kNaN, kNaN, kNaN};   ///< mean swing duration per limb, s
+  double muscle_work_J = 0;    ///< muscle work over the whole trial (last - first cumulative), J
+  double cost_of_transport = kNaN;  ///< muscle_work_J / (m g distance_m), dimensionless
+  int num_cycles = 0;          ///< full cycles in the window; 0 when the window fell back
+};
+
+/// Computes the metrics of a trial from its samples (in time order, uniformly spaced).
+/// @throws std::invalid_argument if samples is empty, times are not finite and strictly
+///         increasing, an option is out of range, or a sample has neither trunk_dorsal_z nor the
+///         7 segments needed to derive it.
+Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions& options);
+
+/// The stable JSON summary of a trial (keys in docs/metrics.md). Doubles are written with %.17g,
+/// non-finite numbers as null; in water (has_gait false) duty_factor and support_fraction are null.
+/// The result is bit-identical for identical input and has no trailing newline.
+std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string& status,
+                          double real_time_factor);
+
+}  // namespace salamander

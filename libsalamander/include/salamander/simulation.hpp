@@ -1,0 +1,141 @@
+#pragma once
+/// @file simulation.hpp  The salamander in Simbody: body, muscles, ground or water, stepped
+/// one control step at a time. No Simbody header is included here (a consumer may build with
+/// NDEBUG; DESIGN 10b).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "salamander/controller.hpp"
+#include "salamander/model.hpp"
+#include "salamander/sample.hpp"
+
+namespace salamander {
+
+enum class Environment { kGround, kWater };
+
+/// Parses "ground" / "water". @throws std::invalid_argument listing the known ones.
+Environment ParseEnvironment(const std::string& name);
+const char* EnvironmentName(Environment e);
+
+/// How the mechanics is integrated between control ticks.
+struct IntegratorSettings {
+  /// semi_explicit_euler2 (adaptive, default), rk_merson, rk3, cpodes, verlet.
+  std::string method = "semi_explicit_euler2";
+  double accuracy = 1e-2;       ///< relative accuracy of error-controlled methods
+  double max_step_s = 0;        ///< 0: at most one control step
+  double min_step_s = 1e-9;     ///< a step below this is a stall (diagnosis)
+  int max_steps_per_tick = 10000;  ///< more is a stall (diagnosis)
+};
+
+struct SimulationSettings {
+  Environment environment = Environment::kGround;
+  double control_step_s = 1e-3;  ///< activations are held for this long
+  uint64_t seed = 0;             ///< draws the initial perturbation (joints +/-1 deg, height +/-0.5 mm)
+  bool perturb = true;           ///< apply the seed's perturbation
+  IntegratorSettings integrator;
+};
+
+/// Thrown when the trial diverges (non-finite state, runaway energy, penetration, stall).
+class DivergenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The simulated salamander.
+class Simulation {
+ public:
+  /// Builds the Simbody system and places the animal in its rest posture, standing.
+  /// @throws std::invalid_argument on bad settings.
+  Simulation(const ModelParams& model, const SimulationSettings& settings);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  const std::vector<std::string>& joint_names() const;
+  const std::vector<std::string>& muscle_names() const;
+  const std::vector<std::string>& segment_names() const;
+  /// Index of a muscle. @throws std::out_of_range naming it.
+  size_t MuscleIndex(const std::string& name) const;
+  size_t JointIndex(const std::string& name) const;
+
+  /// Activation E in [0, 1] held from the next Step() on. @throws std::out_of_range.
+  void SetActivation(size_t index, double E);
+  void SetActivation(const std::string& muscle, double E);
+  /// All activations at once (size num_muscles()). @throws std::invalid_argument.
+  void SetActivations(const std::vector<double>& E);
+  const std::vector<double>& activations() const;
+
+  /// Advances one control step. @throws DivergenceError with a diagnosis.
+  void Step();
+  /// Steps until time_s() >= t (to the nearest control tick).
+  void RunUntil(double t_s);
+
+  double time_s() const;
+  int64_t tick() const;
+  double control_step_s() const;
+  Environment environment() const;
+
+  Sample CurrentSample() const;
+  Sensors CurrentSensors() const;
+  void FillSample(Sample* sample) const;
+
+  // Facts read from the built system (not the config).
+  double total_mass_kg() const;
+  double body_length_m() const;       ///< sum of the 15 axial segment lengths
+  double snout_vent_length_m() const; ///< head + neck + trunk
+  int num_dofs() const;
+  size_t num_muscles() const;
+  double foot_down_threshold_N() const;
+  /// Joint angle in the model's convention (see JointNames()).
+  double JointAngle(const std::string& joint) const;
+  double JointRate(const std::string& joint) const;
+  /// Rest angle of a joint (rad).
+  double JointRestAngle(const std::string& joint) const;
+  /// [min, max] of a limited joint (rad); {-inf, inf} for the free ones.
+  std::array<double, 2> JointRange(const std::string& joint) const;
+  /// Net muscle-pair torque on each joint at the current state (N m, model order).
+  std::vector<double> MuscleTorques() const;
+  /// Rotational inertia of a segment about its own vertical axis through its centre (kg m^2).
+  double SegmentYawInertia(const std::string& segment) const;
+  /// Lowest point of each axial segment's surface (m).
+  std::vector<double> SegmentLowestZ() const;
+  /// Which contact points touch the ground now: names like "lf_foot", "tail3".
+  std::vector<std::string> ContactsTouching() const;
+  /// Water force on one segment at the current state, in world (N).
+  std::array<double, 3> WaterForce(const std::string& segment) const;
+
+  // Test and tool hooks (they change the state; call between steps).
+  void SetJointAngle(const std::string& joint, double angle_rad);
+  void SetJointRate(const std::string& joint, double rate_rad_s);
+  /// Pins the root (trunk2) in the air at height z (m) without moving it; used by tests
+  /// of isolated joints. Turns gravity and ground off when `float_free` is true.
+  void SetGravityEnabled(bool on);
+  /// A constant world-frame force (N) on a segment's centre, from the next step on.
+  void SetExternalForce(const std::string& segment, const std::array<double, 3>& force_N);
+  /// Moves the whole body rigidly to a pose and velocity (root trunk2 at x,y,z with yaw),
+  /// all joints keeping their angles.
+  void SetRootPose(const std::array<double, 3>& position_m, double yaw_rad);
+  void SetRootVelocity(const std::array<double, 3>& velocity_m_s,
+                       const std::array<double, 3>& angular_velocity_rad_s);
+
+  /// Everything the integration carries across ticks, as text (hex floats).
+  std::string SaveState() const;
+  /// Restores SaveState()'s text. @throws std::invalid_argument on mismatch.
+  void RestoreState(const std::string& text);
+
+  /// Human-readable integrator and contact settings.
+  std::string Describe() const;
+  /// Integrator steps taken so far.
+  int64_t integrator_steps() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace salamander

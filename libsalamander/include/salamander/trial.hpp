@@ -1,0 +1,103 @@
+#pragma once
+/// @file trial.hpp  One trial: config in, simulation + controller stepped in lock-step,
+/// samples recorded and handed to observers, metrics out (DESIGN 8, 10, 10a).
+#include <csignal>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "salamander/config.hpp"
+#include "salamander/controller.hpp"
+#include "salamander/metrics.hpp"
+#include "salamander/model.hpp"
+#include "salamander/sample.hpp"
+#include "salamander/simulation.hpp"
+
+namespace salamander {
+
+/// A trial file (config/trials/*.yaml) after --set overrides, with defaults filled in.
+/// Trial files may set only trial settings and controller parameters (DESIGN 10b):
+/// top-level keys trial, simulation, telemetry, controller.
+struct TrialConfig {
+  ConfigNode root;        ///< the resolved document (Dump() prints it)
+  std::string file;
+  SimulationSettings sim; ///< environment, control step, seed, integrator
+  double duration_s = 10.0;
+  double stimulation_end_s = -1;   ///< turning trials: metrics take the heading before it
+  double cycle_period_s = 0;       ///< 0: from the controller's "frequency_Hz" telemetry
+  double telemetry_period_s = 0.005;  ///< recorder and telemetry period (whole control steps)
+  std::string channel_prefix = "SAL_";
+  std::string controller;          ///< plugin name or path (controller.plugin)
+  bool has_controller_section = false;
+  ConfigNode controller_section;   ///< controller.<plugin name>, if present
+};
+
+/// Loads a trial file and applies `sets` ("a.b=value", in order).
+/// @throws ConfigError with file:line (or "--set N").
+TrialConfig LoadTrialConfig(const std::string& path, const std::vector<std::string>& sets = {});
+/// Same from an already loaded document (e.g. after edits by a tool).
+TrialConfig LoadTrialConfigNode(ConfigNode root, const std::vector<std::string>& sets = {});
+/// Same from text (tests).
+TrialConfig LoadTrialConfigString(const std::string& text, const std::string& source,
+                                  const std::vector<std::string>& sets = {});
+
+/// Finds a config by path or by name ("walking", "trials/walking", "model/salamander"):
+/// as given, then SALAMANDER_CONFIG_PATH, the source tree (when running from the build
+/// tree), the install dir share/salamander/config. @throws std::runtime_error listing tried.
+std::string FindConfigFile(const std::string& name_or_path);
+
+/// Receives every recorded sample (at the telemetry period) and the trial's end.
+class TrialObserver {
+ public:
+  virtual ~TrialObserver() = default;
+  virtual void OnSample(const Sample& sample,
+                        const std::vector<std::pair<std::string, double>>& controller_values) = 0;
+  virtual void OnEnd(const Sample& last, const std::string& status, const std::string& diagnosis) {
+    (void)last;
+    (void)status;
+    (void)diagnosis;
+  }
+};
+
+struct TrialOptions {
+  std::vector<TrialObserver*> observers;
+  /// Polled once per tick; non-zero stops the trial after the current tick (status interrupted).
+  const volatile std::sig_atomic_t* stop_flag = nullptr;
+  /// Called about every 1% of the trial with (sim time, duration).
+  std::function<void(double, double)> progress;
+  double realtime_factor = 0;   ///< > 0: pace the trial at this multiple of wall time
+  double snapshot_at_s = -1;    ///< write a snapshot when the trial reaches this time
+  std::string snapshot_path;
+  std::string resume_path;      ///< continue from a snapshot instead of the initial state
+  double duration_override_s = -1;
+};
+
+struct TrialResult {
+  std::string status = "ok";  ///< ok | diverged | controller_failed | interrupted
+  std::string diagnosis;
+  double sim_time_s = 0;
+  double wall_s = 0;
+  double real_time_factor = 0;
+  int64_t integrator_steps = 0;
+  Metrics metrics{};
+  bool has_metrics = false;
+  std::vector<Sample> samples;
+  double foot_down_threshold_N = 0;
+  std::string sim_description;
+};
+
+/// Runs a trial. Never throws for a failing trial: divergence and controller failures end
+/// it with a status and diagnosis, keeping what was recorded. @throws for bad settings.
+TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Controller& controller,
+                     const TrialOptions& options = {});
+
+/// Metrics options for a trial (cycle period, environment, body facts).
+MetricsOptions TrialMetricsOptions(const TrialConfig& config, const Simulation& sim,
+                                   double controller_frequency_hz);
+
+/// The library's version (project(VERSION)).
+const char* LibraryVersion();
+
+}  // namespace salamander

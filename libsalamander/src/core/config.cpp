@@ -1,0 +1,433 @@
+#include "salamander/config.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace salamander {
+
+ConfigError::ConfigError(const std::string& file, int line, const std::string& message)
+    : std::runtime_error(file + ":" + std::to_string(line) + ": " + message),
+      file_(file),
+      line_(line),
+      message_(message) {}
+
+namespace {
+
+struct Origin {
+  std::string source;
+  int line;
+};
+
+// Checks what the node API cannot see: anchors, aliases, duplicate keys, non-finite numbers.
+class StrictChecker : public YAML::EventHandler {
+ public:
+  explicit StrictChecker(std::string file) : file_(std::move(file)) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t a) override {
+    Value(m, "~");
+    Anchor(m, a);
+  }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override {
+    Value(m, "*");
+    Throw(m, "YAML aliases (*name) are not allowed; write the value out");
+  }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                const std::string& value) override {
+    Value(m, value);
+    Anchor(m, a);
+    std::string v = value;
+    std::transform(v.begin(), v.end(), v.begin(), [](unsigned char c) { return std::tolower(c); });
+    static const std::set<std::string> kNonFinite = {
+        ".nan", ".inf", "+.inf", "-.inf", "nan", "inf", "+inf", "-inf", "infinity",
+        "-infinity", "+infinity"};
+    if (kNonFinite.count(v))
+      Throw(m, "non-finite number '" + value + "' is not allowed; expected a finite number");
+    char* end = nullptr;
+    errno = 0;
+    double d = std::strtod(value.c_str(), &end);
+    if (!value.empty() && end && *end == '\0' && !std::isfinite(d))
+      Throw(m, "number '" + value + "' overflows; expected a finite number");
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                       YAML::EmitterStyle::value) override {
+    Value(m, "");
+    Anchor(m, a);
+    stack_.push_back({false, true, {}, {}, -1});
+  }
+  void OnSequenceEnd() override { stack_.pop_back(); }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                  YAML::EmitterStyle::value) override {
+    Value(m, "");
+    Anchor(m, a);
+    stack_.push_back({true, true, {}, {}, -1});
+  }
+  void OnMapEnd() override { stack_.pop_back(); }
+
+ private:
+  struct Level {
+    bool is_map;
+    bool expect_key;
+    std::set<std::string> keys;
+    std::string key;  // map: the key being read or whose value is being read
+    int index;        // sequence: the element being read
+  };
+  void Anchor(const YAML::Mark& m, YAML::anchor_t a) {
+    if (a != YAML::NullAnchor) Throw(m, "YAML anchors (&name) are not allowed; write the value out");
+  }
+  // Tracks key/value alternation in maps (to find duplicate keys) and the element index in
+  // sequences, so that messages name the dotted key path ("body.segments[0].mass_g").
+  void Value(const YAML::Mark& m, const std::string& scalar) {
+    if (stack_.empty()) return;
+    Level& l = stack_.back();
+    if (!l.is_map) {
+      ++l.index;
+      return;
+    }
+    if (l.expect_key) {
+      l.key = scalar;
+      if (!l.keys.insert(scalar).second) Throw(m, "duplicate key '" + Path() + "'");
+    }
+    l.expect_key = !l.expect_key;
+  }
+  std::string Path() const {
+    std::string p;
+    for (const Level& l : stack_) {
+      if (!l.is_map) {
+        p += "[" + std::to_string(l.index) + "]";
+      } else if (!l.key.empty()) {
+        p += (p.empty() ? "" : ".") + l.key;
+      }
+    }
+    return p;
+  }
+  [[noreturn]] void Throw(const YAML::Mark& m, const std::string& msg) {
+    const std::string path = Path();
+    const bool names_key = msg.rfind("duplicate key", 0) == 0;
+    throw ConfigError(file_, m.line + 1, path.empty() || names_key ? msg : "key '" + path + "': " + msg);
+  }
+  std::string file_;
+  std::vector<Level> stack_;
+};
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
+}  // namespace
+
+struct ConfigNode::Impl {
+  struct Doc {
+    std::string file;
+    std::map<std::string, Origin> overrides;  // dotted path -> where a --set came from
+  };
+  std::shared_ptr<Doc> doc;
+  YAML::Node node;
+  std::string path;
+  int line = 1;
+
+  std::string Child(const std::string& key) const { return path.empty() ? key : path + "." + key; }
+  Origin Where() const {
+    for (std::string p = path;; ) {
+      auto it = doc->overrides.find(p);
+      if (it != doc->overrides.end()) return it->second;
+      auto dot = p.rfind('.');
+      if (p.empty()) break;
+      p = dot == std::string::npos ? "" : p.substr(0, dot);
+      if (p.empty()) break;
+    }
+    return {doc->file, line};
+  }
+};
+
+ConfigNode::ConfigNode() : impl_(std::make_shared<Impl>()) {
+  impl_->doc = std::make_shared<Impl::Doc>();
+  impl_->node = YAML::Node(YAML::NodeType::Map);
+}
+ConfigNode::~ConfigNode() = default;
+ConfigNode::ConfigNode(const ConfigNode&) = default;
+ConfigNode& ConfigNode::operator=(const ConfigNode&) = default;
+ConfigNode::ConfigNode(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+ConfigNode ConfigNode::LoadFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, 0, "cannot open config file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return LoadString(ss.str(), path);
+}
+
+ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& source) {
+  try {
+    {
+      std::stringstream ss(text);
+      YAML::Parser parser(ss);
+      StrictChecker checker(source);
+      int docs = 0;
+      while (parser.HandleNextDocument(checker)) {
+        if (++docs > 1) throw ConfigError(source, 1, "more than one YAML document");
+      }
+    }
+    auto impl = std::make_shared<Impl>();
+    impl->doc = std::make_shared<Impl::Doc>();
+    impl->doc->file = source;
+    impl->node = YAML::Load(text);
+    if (!impl->node.IsDefined() || impl->node.IsNull()) impl->node = YAML::Node(YAML::NodeType::Map);
+    if (!impl->node.IsMap()) throw ConfigError(source, 1, "expected a map of keys at the top level");
+    impl->line = 1;
+    return ConfigNode(impl);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source, e.mark.line + 1, "YAML syntax error: " + e.msg);
+  }
+}
+
+bool ConfigNode::IsMap() const { return impl_->node.IsMap(); }
+bool ConfigNode::IsSequence() const { return impl_->node.IsSequence(); }
+bool ConfigNode::IsScalar() const { return impl_->node.IsScalar(); }
+bool ConfigNode::IsNull() const { return !impl_->node.IsDefined() || impl_->node.IsNull(); }
+
+bool ConfigNode::Has(const std::string& key) const {
+  return impl_->node.IsMap() && impl_->node[key].IsDefined();
+}
+
+ConfigNode ConfigNode::operator[](const std::string& key) const {
+  if (!impl_->node.IsMap()) Fail("'" + impl_->path + "' must be a map to have key '" + key + "'");
+  YAML::Node child = impl_->node[key];
+  if (!child.IsDefined()) {
+    std::string where = impl_->path.empty() ? "the top level" : "'" + impl_->path + "'";
+    Fail("missing key '" + impl_->Child(key) + "' in " + where);
+  }
+  auto impl = std::make_shared<Impl>();
+  impl->doc = impl_->doc;
+  impl->node = child;
+  impl->path = impl_->Child(key);
+  // The key's own line: a block map's or list's value node starts on the line below it.
+  int line = child.Mark().line;
+  for (auto it = impl_->node.begin(); it != impl_->node.end(); ++it)
+    if (it->first.IsScalar() && it->first.Scalar() == key) {
+      if (it->first.Mark().line >= 0) line = it->first.Mark().line;
+      break;
+    }
+  impl->line = line >= 0 ? line + 1 : impl_->line;
+  return ConfigNode(impl);
+}
+
+ConfigNode ConfigNode::at(size_t i) const {
+  if (!impl_->node.IsSequence()) Fail("'" + impl_->path + "' must be a list");
+  if (i >= impl_->node.size()) Fail("'" + impl_->path + "' has no element " + std::to_string(i));
+  auto impl = std::make_shared<Impl>();
+  impl->doc = impl_->doc;
+  impl->node = impl_->node[i];
+  impl->path = impl_->path + "[" + std::to_string(i) + "]";
+  impl->line = impl->node.Mark().line >= 0 ? impl->node.Mark().line + 1 : impl_->line;
+  return ConfigNode(impl);
+}
+
+size_t ConfigNode::size() const { return impl_->node.size(); }
+
+std::vector<std::string> ConfigNode::Keys() const {
+  std::vector<std::string> keys;
+  if (!impl_->node.IsMap()) return keys;
+  for (auto it = impl_->node.begin(); it != impl_->node.end(); ++it)
+    keys.push_back(it->first.as<std::string>());
+  return keys;
+}
+
+std::string ConfigNode::Text() const {
+  return impl_->node.IsScalar() ? impl_->node.Scalar() : std::string();
+}
+
+double ConfigNode::AsDouble() const {
+  if (!impl_->node.IsScalar())
+    Fail("key '" + impl_->path + "': expected a number, found a " +
+         (impl_->node.IsMap() ? "map" : impl_->node.IsSequence() ? "list" : "null"));
+  const std::string& s = impl_->node.Scalar();
+  char* end = nullptr;
+  errno = 0;
+  double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end == s.c_str() || *end != '\0')
+    Fail("key '" + impl_->path + "': expected a number, found '" + s + "'");
+  if (!std::isfinite(v)) Fail("key '" + impl_->path + "': expected a finite number, found '" + s + "'");
+  return v;
+}
+
+double ConfigNode::AsDouble(double min, double max) const {
+  double v = AsDouble();
+  if (v < min || v > max) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "': value %s is out of range; expected %g to %g",
+                  Text().c_str(), min, max);
+    Fail("key '" + impl_->path + buf);
+  }
+  return v;
+}
+
+int64_t ConfigNode::AsInt() const {
+  if (!impl_->node.IsScalar()) Fail("key '" + impl_->path + "': expected an integer");
+  const std::string& s = impl_->node.Scalar();
+  char* end = nullptr;
+  errno = 0;
+  long long v = std::strtoll(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno == ERANGE)
+    Fail("key '" + impl_->path + "': expected an integer, found '" + s + "'");
+  return v;
+}
+
+bool ConfigNode::AsBool() const {
+  const std::string s = impl_->node.IsScalar() ? impl_->node.Scalar() : "";
+  if (s == "true" || s == "True" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "False" || s == "no" || s == "off") return false;
+  Fail("key '" + impl_->path + "': expected true or false, found '" + s + "'");
+}
+
+std::string ConfigNode::AsString() const {
+  if (!impl_->node.IsScalar()) Fail("key '" + impl_->path + "': expected text");
+  return impl_->node.Scalar();
+}
+
+std::vector<double> ConfigNode::AsDoubles() const {
+  if (!impl_->node.IsSequence()) Fail("key '" + impl_->path + "': expected a list of numbers");
+  std::vector<double> out;
+  for (size_t i = 0; i < size(); ++i) out.push_back(at(i).AsDouble());
+  return out;
+}
+
+namespace {
+std::string FormatDouble(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+double ConfigNode::GetDouble(const std::string& key, double fallback) const {
+  if (Has(key)) return (*this)[key].AsDouble();
+  impl_->node[key] = FormatDouble(fallback);
+  return fallback;
+}
+int64_t ConfigNode::GetInt(const std::string& key, int64_t fallback) const {
+  if (Has(key)) return (*this)[key].AsInt();
+  impl_->node[key] = std::to_string(fallback);
+  return fallback;
+}
+bool ConfigNode::GetBool(const std::string& key, bool fallback) const {
+  if (Has(key)) return (*this)[key].AsBool();
+  impl_->node[key] = fallback ? "true" : "false";
+  return fallback;
+}
+std::string ConfigNode::GetString(const std::string& key, const std::string& fallback) const {
+  if (Has(key)) return (*this)[key].AsString();
+  impl_->node[key] = fallback;
+  return fallback;
+}
+
+void ConfigNode::CheckKeys(const std::vector<std::string>& allowed) const {
+  if (!impl_->node.IsMap()) Fail("'" + impl_->path + "' must be a map");
+  for (const std::string& k : Keys()) {
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      ConfigNode child = (*this)[k];
+      std::string where = impl_->path.empty() ? "at the top level" : "in '" + impl_->path + "'";
+      child.Fail("unknown key '" + child.path() + "' " + where + "; known keys: " + Join(allowed));
+    }
+  }
+}
+
+void ConfigNode::Fail(const std::string& message) const {
+  Origin o = impl_->Where();
+  throw ConfigError(o.source, o.line, message);
+}
+
+const std::string& ConfigNode::file() const { return impl_->doc->file; }
+int ConfigNode::line() const { return impl_->Where().line; }
+const std::string& ConfigNode::path() const { return impl_->path; }
+std::string ConfigNode::where() const {
+  Origin o = impl_->Where();
+  return o.source + ":" + std::to_string(o.line);
+}
+
+std::string ConfigNode::Dump() const {
+  YAML::Emitter out;
+  out << impl_->node;
+  return std::string(out.c_str()) + "\n";
+}
+
+void ConfigNode::Set(const std::string& dotted_key, const std::string& value_text,
+                     const std::string& source) {
+  if (dotted_key.empty()) throw ConfigError(source, 0, "empty key");
+  YAML::Node value;
+  try {
+    std::stringstream ss(value_text);
+    YAML::Parser parser(ss);
+    StrictChecker checker(source);
+    while (parser.HandleNextDocument(checker)) {
+    }
+    value = YAML::Load(value_text);
+  } catch (const ConfigError& e) {
+    throw ConfigError(source, 0, "value '" + value_text + "' of '" + dotted_key + "': " + e.message());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source, 0, "value '" + value_text + "' of '" + dotted_key +
+                                     "' is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ks(dotted_key);
+  for (std::string p; std::getline(ks, p, '.');) {
+    if (p.empty()) throw ConfigError(source, 0, "malformed key '" + dotted_key + "'");
+    parts.push_back(p);
+  }
+  std::vector<YAML::Node> chain{impl_->node};
+  std::string path = impl_->path;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node cur = chain.back();
+    path = path.empty() ? parts[i] : path + "." + parts[i];
+    YAML::Node next = cur[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = cur[parts[i]];
+    } else if (!next.IsMap()) {
+      throw ConfigError(source, 0, "cannot set '" + dotted_key + "': '" + path + "' is not a map");
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+  std::string full = impl_->path.empty() ? dotted_key : impl_->path + "." + dotted_key;
+  impl_->doc->overrides[full] = {source, 0};
+}
+
+std::pair<std::string, std::string> ParseSetArgument(const std::string& arg,
+                                                     const std::string& source) {
+  auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 > arg.size())
+    throw ConfigError(source, 0, "expected key=value, found '" + arg + "'");
+  std::string key = arg.substr(0, eq);
+  std::string value = arg.substr(eq + 1);
+  if (value.empty()) throw ConfigError(source, 0, "empty value in '" + arg + "'");
+  for (char c : key)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '-'))
+      throw ConfigError(source, 0, "malformed key '" + key + "' in '" + arg + "'");
+  return {key, value};
+}
+
+std::string HashText(const std::string& text) {
+  uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace salamander

@@ -1,0 +1,332 @@
+/// @file metrics.cpp  Trial metrics from samples (definitions in docs/metrics.md).
+#include "salamander/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace salamander {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Index of the first sample with time >= t (within kMetricsTimeEps), clamped to the last sample.
+size_t IndexAt(const std::vector<Sample>& s, double t) {
+  const double key = t - kMetricsTimeEps;
+  auto it = std::lower_bound(s.begin(), s.end(), key,
+                             [](const Sample& a, double v) { return a.time_s < v; });
+  if (it == s.end()) return s.size() - 1;
+  return static_cast<size_t>(it - s.begin());
+}
+
+double Dx(const Sample& a, const Sample& b) { return b.com_m[0] - a.com_m[0]; }
+double Dy(const Sample& a, const Sample& b) { return b.com_m[1] - a.com_m[1]; }
+
+void Validate(const std::vector<Sample>& samples, const MetricsOptions& o) {
+  if (samples.empty()) throw std::invalid_argument("ComputeMetrics: no samples (empty trial)");
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double t = samples[i].time_s;
+    if (!std::isfinite(t)) {
+      throw std::invalid_argument("ComputeMetrics: sample " + std::to_string(i) +
+                                  " has a non-finite time");
+    }
+    if (i > 0 && !(t > samples[i - 1].time_s)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "ComputeMetrics: sample times are not strictly increasing "
+                    "(sample %zu at %.9g s follows %.9g s)",
+                    i, t, samples[i - 1].time_s);
+      throw std::invalid_argument(buf);
+    }
+  }
+  if (!std::isfinite(o.cycle_period_s) || !std::isfinite(o.stimulation_end_s)) {
+    throw std::invalid_argument("ComputeMetrics: cycle_period_s and stimulation_end_s must be finite");
+  }
+  if (!(o.body_length_m > 0) || !std::isfinite(o.body_length_m)) {
+    throw std::invalid_argument("ComputeMetrics: body_length_m must be > 0");
+  }
+  if (!(o.total_mass_kg > 0) || !std::isfinite(o.total_mass_kg) || !(o.gravity_m_s2 > 0) ||
+      !std::isfinite(o.gravity_m_s2)) {
+    throw std::invalid_argument("ComputeMetrics: total_mass_kg and gravity_m_s2 must be > 0");
+  }
+}
+
+/// Whether every trunk segment of a sample has its dorsal axis within 45 deg of vertical.
+bool TrunkUpright(const Sample& s, size_t index) {
+  if (!s.trunk_dorsal_z.empty()) {
+    for (double z : s.trunk_dorsal_z) {
+      if (!(z >= kUprightMinDorsalZ)) return false;
+    }
+    return true;
+  }
+  if (s.segments.size() < 7) {
+    throw std::invalid_argument("ComputeMetrics: sample " + std::to_string(index) +
+                                " has neither trunk_dorsal_z nor the trunk segments 2..6");
+  }
+  for (size_t k = 2; k <= 6; ++k) {
+    const auto& q = s.segments[k].quaternion;  // (w, x, y, z), body -> world
+    const double z = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
+    if (!(z >= kUprightMinDorsalZ)) return false;
+  }
+  return true;
+}
+
+/// Unwrapped direction (rad) of the horizontal COM displacement over the last full cycle ending
+/// at t_end, walking cycles [t_end-(j+1)T, t_end-jT] back to the first one in the trial.
+double HeadingRad(const std::vector<Sample>& s, double t_end, double period) {
+  const double t0 = s.front().time_s;
+  // Number of full cycles that fit between the first sample and t_end.
+  const long cycles = static_cast<long>(std::floor((t_end - t0) / period + kMetricsTimeEps));
+  std::vector<double> dirs;  // chronological; NaN for cycles without displacement
+  if (cycles < 1) {
+    const Sample& a = s.front();
+    const Sample& b = s[IndexAt(s, t_end)];
+    const double dx = Dx(a, b), dy = Dy(a, b);
+    dirs.push_back(std::hypot(dx, dy) < kMetricsMinDisplacement ? kNaN : std::atan2(dy, dx));
+  } else {
+    dirs.reserve(static_cast<size_t>(cycles));
+    for (long j = cycles - 1; j >= 0; --j) {
+      const double b_t = t_end - static_cast<double>(j) * period;
+      const Sample& a = s[IndexAt(s, b_t - period)];
+      const Sample& b = s[IndexAt(s, b_t)];
+      const double dx = Dx(a, b), dy = Dy(a, b);
+      dirs.push_back(std::hypot(dx, dy) < kMetricsMinDisplacement ? kNaN : std::atan2(dy, dx));
+    }
+  }
+  if (std::isnan(dirs.back())) return kNaN;  // no locomotion over the last cycle
+  double unwrapped = kNaN;
+  for (double a : dirs) {
+    if (std::isnan(a)) continue;  // a cycle without displacement keeps the previous direction
+    unwrapped = std::isnan(unwrapped) ? a : unwrapped + std::remainder(a - unwrapped, 2 * kPi);
+  }
+  return unwrapped;
+}
+
+}  // namespace
+
+Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions& options) {
+  Validate(samples, options);
+  Metrics m;
+  const Sample& first = samples.front();
+  const Sample& last = samples.back();
+  const double t_first = first.time_s;
+  const double t_last = last.time_s;
+  const double period = options.cycle_period_s > 0 ? options.cycle_period_s : 1.0;
+
+  // Window: whole cycles from max(1 s, 2 T) to the last complete cycle.
+  double ws = std::max(1.0, 2.0 * period);
+  double we = ws;
+  const double n_real = std::floor((t_last - ws) / period + 1e-9);
+  if (n_real >= 1) {
+    m.num_cycles = static_cast<int>(n_real);
+    we = ws + n_real * period;
+  } else {
+    m.num_cycles = 0;
+    if (t_last >= ws) {
+      we = t_last;
+    } else {
+      ws = t_first;
+      we = t_last;
+    }
+  }
+  m.window_start_s = ws;
+  m.window_end_s = we;
+
+  // Trial-wide quantities.
+  m.distance_m = std::hypot(Dx(first, last), Dy(first, last));
+  m.muscle_work_J = last.muscle_work_J - first.muscle_work_J;
+  if (m.distance_m >= kMetricsMinDistance) {
+    m.cost_of_transport =
+        m.muscle_work_J / (options.total_mass_kg * options.gravity_m_s2 * m.distance_m);
+  }
+
+  // Speed and forward: displacement between the window's start and end samples.
+  const size_t i_start = IndexAt(samples, ws);
+  const size_t i_end = IndexAt(samples, we);
+  const double span = samples[i_end].time_s - samples[i_start].time_s;
+  if (span > 0) {
+    const Sample& a = samples[i_start];
+    const Sample& b = samples[i_end];
+    m.speed_m_s = std::hypot(Dx(a, b), Dy(a, b)) / span;
+    m.speed_bl_s = m.speed_m_s / options.body_length_m;
+    m.forward = Dx(a, b) / span >= kForwardMinSpeedBl * options.body_length_m;
+  }
+
+  // Heading: direction of locomotion over the last full cycle (before stimulation end if set).
+  double t_e = t_last;
+  if (options.stimulation_end_s > 0) t_e = std::min(options.stimulation_end_s, t_last);
+  m.heading_change_deg = HeadingRad(samples, t_e, period) * 180.0 / kPi;
+
+  // Upright.
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
+    if (!TrunkUpright(s, i)) m.upright = false;
+    if (options.on_ground && !(s.lowest_body_z_m >= 0.0)) m.upright = false;
+  }
+
+  // Gait: samples in [ws, we) (edges within kMetricsTimeEps).
+  m.has_gait = options.on_ground;
+  if (m.has_gait) {
+    const size_t b = IndexAt(samples, ws);
+    size_t e = b;  // one past the last window sample
+    while (e < samples.size() && samples[e].time_s < we - kMetricsTimeEps) ++e;
+    const size_t count = e > b ? e - b : 0;
+    if (count > 0) {
+      std::array<size_t, 4> down{};
+      std::array<size_t, 5> support{};
+      for (size_t i = b; i < e; ++i) {
+        int n = 0;
+        for (int k = 0; k < kNumLimbs; ++k) {
+          if (samples[i].foot_down[k] != 0) {
+            ++down[k];
+            ++n;
+          }
+        }
+        ++support[n];
+      }
+      const double c = static_cast<double>(count);
+      for (int k = 0; k < kNumLimbs; ++k) m.duty_factor[k] = static_cast<double>(down[k]) / c;
+      for (int n = 0; n <= 4; ++n) m.support_fraction[n] = static_cast<double>(support[n]) / c;
+
+      // Stance/swing: runs that neither contain the first nor the last window sample.
+      for (int k = 0; k < kNumLimbs; ++k) {
+        double stance_sum = 0, swing_sum = 0;
+        int stance_n = 0, swing_n = 0;
+        size_t run_start = b;
+        for (size_t i = b + 1; i < e; ++i) {
+          const bool prev = samples[i - 1].foot_down[k] != 0;
+          const bool cur = samples[i].foot_down[k] != 0;
+          if (cur == prev) continue;
+          if (run_start != b) {  // the run [run_start, i) touches neither edge
+            const double d = samples[i].time_s - samples[run_start].time_s;
+            if (prev) {
+              stance_sum += d;
+              ++stance_n;
+            } else {
+              swing_sum += d;
+              ++swing_n;
+            }
+          }
+          run_start = i;
+        }
+        m.stance_s[k] = stance_n > 0 ? stance_sum / stance_n : kNaN;
+        m.swing_s[k] = swing_n > 0 ? swing_sum / swing_n : kNaN;
+      }
+    }
+  }
+  return m;
+}
+
+namespace {
+
+void AppendNumber(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (char* p = buf; *p; ++p) {
+    if (*p == ',') *p = '.';  // a locale with a decimal comma
+  }
+  out += buf;
+}
+
+void AppendString(std::string& out, const std::string& s) {
+  out += '"';
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\b': out += "\\b"; break;
+      case '\f': out += "\\f"; break;
+      case '\n': out += "\\n"; break;
+      case '\r': out += "\\r"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (c < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+          out += buf;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  out += '"';
+}
+
+void Key(std::string& out, const char* key, bool first = false) {
+  if (!first) out += ",\n";
+  out += "  \"";
+  out += key;
+  out += "\": ";
+}
+
+}  // namespace
+
+std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string& status,
+                          double real_time_factor) {
+  std::string out = "{\n";
+  Key(out, "status", true);
+  AppendString(out, status);
+  Key(out, "sim_time_s");
+  AppendNumber(out, sim_time_s);
+  Key(out, "distance_m");
+  AppendNumber(out, m.distance_m);
+  Key(out, "speed_m_s");
+  AppendNumber(out, m.speed_m_s);
+  Key(out, "speed_bl_s");
+  AppendNumber(out, m.speed_bl_s);
+  Key(out, "heading_change_deg");
+  AppendNumber(out, m.heading_change_deg);
+  Key(out, "duty_factor");
+  if (m.has_gait) {
+    out += '{';
+    for (int k = 0; k < kNumLimbs; ++k) {
+      if (k) out += ", ";
+      AppendString(out, kLimbNames[k]);
+      out += ": ";
+      AppendNumber(out, m.duty_factor[k]);
+    }
+    out += '}';
+  } else {
+    out += "null";
+  }
+  Key(out, "support_fraction");
+  if (m.has_gait) {
+    out += '{';
+    for (int n = 0; n <= 4; ++n) {
+      if (n) out += ", ";
+      out += '"';
+      out += static_cast<char>('0' + n);
+      out += "\": ";
+      AppendNumber(out, m.support_fraction[n]);
+    }
+    out += '}';
+  } else {
+    out += "null";
+  }
+  Key(out, "upright");
+  out += m.upright ? "true" : "false";
+  Key(out, "forward");
+  out += m.forward ? "true" : "false";
+  Key(out, "cost_of_transport");
+  AppendNumber(out, m.cost_of_transport);
+  Key(out, "muscle_work_J");
+  AppendNumber(out, m.muscle_work_J);
+  Key(out, "real_time_factor");
+  AppendNumber(out, real_time_factor);
+  Key(out, "window_start_s");
+  AppendNumber(out, m.window_start_s);
+  Key(out, "window_end_s");
+  AppendNumber(out, m.window_end_s);
+  out += "\n}";
+  return out;
+}
+
+}  // namespace salamander

@@ -1,0 +1,206 @@
+#include "salamander/model.hpp"
+
+#include <cmath>
+
+namespace salamander {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kG = 1e-3, kMm = 1e-3, kNmm = 1e-3, kNmmMs = 1e-6;
+
+double Positive(const ConfigNode& n, const std::string& key) {
+  ConfigNode v = n[key];
+  double x = v.AsDouble();
+  if (!(x > 0)) v.Fail("key '" + v.path() + "': expected a positive value, found " + v.Text());
+  return x;
+}
+double NonNegative(const ConfigNode& n, const std::string& key) {
+  ConfigNode v = n[key];
+  double x = v.AsDouble();
+  if (x < 0) v.Fail("key '" + v.path() + "': expected a value >= 0, found " + v.Text());
+  return x;
+}
+
+MuscleParams Muscle(const ConfigNode& n) {
+  n.CheckKeys({"alpha_Nmm", "beta_Nmm", "gamma_Nmm", "delta_Nmm_ms"});
+  MuscleParams m;
+  m.alpha = NonNegative(n, "alpha_Nmm") * kNmm;
+  m.beta = NonNegative(n, "beta_Nmm") * kNmm;
+  m.gamma = NonNegative(n, "gamma_Nmm") * kNmm;
+  m.delta = NonNegative(n, "delta_Nmm_ms") * kNmmMs;
+  return m;
+}
+
+LimbPartParams Part(const ConfigNode& n) {
+  n.CheckKeys({"mass_g", "length_mm", "diameter_mm"});
+  return {Positive(n, "mass_g") * kG, Positive(n, "length_mm") * kMm,
+          Positive(n, "diameter_mm") * kMm};
+}
+
+void Range(const ConfigNode& n, const std::string& lo_key, const std::string& hi_key,
+           double* lo, double* hi) {
+  *lo = n[lo_key].AsDouble();
+  *hi = n[hi_key].AsDouble();
+  if (*lo > *hi)
+    n[lo_key].Fail("range '" + n.path() + "': " + lo_key + " (" + n[lo_key].Text() +
+                   ") is greater than " + hi_key + " (" + n[hi_key].Text() + ")");
+}
+
+}  // namespace
+
+double ModelParams::total_mass_kg() const {
+  double m = 0;
+  for (const auto& s : segments) m += s.mass_kg;
+  m += 2 * (fore.thigh.mass_kg + fore.shank.mass_kg + hind.thigh.mass_kg + hind.shank.mass_kg);
+  return m;
+}
+
+std::vector<std::string> AxialJointNames() {
+  return {"neck",  "trunk4", "trunk3", "trunk2", "trunk1", "trunk0", "tail7",
+          "tail6", "tail5",  "tail4",  "tail3",  "tail2",  "tail1",  "tail0"};
+}
+
+std::vector<std::string> JointNames() {
+  auto j = AxialJointNames();
+  j.push_back("tail_pitch");
+  for (const char* limb : {"lf", "rf", "lh", "rh"}) {
+    std::string l = limb;
+    j.push_back(l + "_protraction");
+    j.push_back(l + "_abduction");
+    j.push_back(l + (l[1] == 'f' ? "_elbow" : "_knee"));
+  }
+  return j;
+}
+
+std::vector<std::string> MuscleNames() {
+  std::vector<std::string> m;
+  for (const auto& j : AxialJointNames()) {
+    m.push_back(j + "_left");
+    m.push_back(j + "_right");
+  }
+  for (const char* limb : {"lf", "rf", "lh", "rh"})
+    for (const char* mus :
+         {"protractor", "retractor", "abductor", "adductor", "extensor", "flexor"})
+      m.push_back(std::string(limb) + "_" + mus);
+  return m;
+}
+
+std::vector<std::string> SegmentNames() {
+  std::vector<std::string> s = {"head",  "neck",  "trunk4", "trunk3", "trunk2",
+                                "trunk1", "trunk0", "tail7", "tail6", "tail5",
+                                "tail4", "tail3", "tail2",  "tail1",  "tail0"};
+  for (const char* limb : {"lf", "rf", "lh", "rh"}) {
+    s.push_back(std::string(limb) + "_thigh");
+    s.push_back(std::string(limb) + "_shank");
+  }
+  return s;
+}
+
+ModelParams LoadModel(const ConfigNode& root) {
+  ModelParams p;
+  p.source = root.file();
+  root.CheckKeys({"body", "legs", "joint_stops", "muscles", "ground", "water"});
+
+  ConfigNode body = root["body"];
+  body.CheckKeys({"segments", "tail_pitch"});
+  ConfigNode segs = body["segments"];
+  if (!segs.IsSequence()) segs.Fail("key 'body.segments': expected a list of 15 segments");
+  const auto names = SegmentNames();
+  if (segs.size() != 15)
+    segs.Fail("key 'body.segments': expected 15 segments (head to tail0), found " +
+              std::to_string(segs.size()));
+  for (size_t i = 0; i < segs.size(); ++i) {
+    ConfigNode s = segs.at(i);
+    s.CheckKeys({"name", "mass_g", "length_mm", "height_mm", "width_mm"});
+    SegmentParams sp;
+    sp.name = s["name"].AsString();
+    if (sp.name != names[i])
+      s["name"].Fail("key '" + s.path() + ".name': expected '" + names[i] + "', found '" +
+                     sp.name + "'");
+    sp.mass_kg = Positive(s, "mass_g") * kG;
+    sp.length_m = Positive(s, "length_mm") * kMm;
+    sp.height_m = Positive(s, "height_mm") * kMm;
+    sp.width_m = Positive(s, "width_mm") * kMm;
+    p.segments.push_back(sp);
+  }
+  ConfigNode tp = body["tail_pitch"];
+  tp.CheckKeys({"rest_deg", "min_deg", "max_deg", "stiffness_Nmm_rad", "damping_Nmm_ms_rad"});
+  p.tail_pitch_rest_rad = tp["rest_deg"].AsDouble() * kDeg;
+  Range(tp, "min_deg", "max_deg", &p.tail_pitch_min_rad, &p.tail_pitch_max_rad);
+  p.tail_pitch_min_rad *= kDeg;
+  p.tail_pitch_max_rad *= kDeg;
+  p.tail_pitch_stiffness = NonNegative(tp, "stiffness_Nmm_rad") * kNmm;
+  p.tail_pitch_damping = NonNegative(tp, "damping_Nmm_ms_rad") * kNmmMs;
+
+  ConfigNode legs = root["legs"];
+  legs.CheckKeys({"fore", "hind", "attach_angle_below_lateral_deg", "rest", "range"});
+  for (auto [key, out] : {std::pair<const char*, LegPairParams*>{"fore", &p.fore},
+                          std::pair<const char*, LegPairParams*>{"hind", &p.hind}}) {
+    ConfigNode l = legs[key];
+    l.CheckKeys({"segment", "thigh", "shank"});
+    out->segment = l["segment"].AsString();
+    bool found = false;
+    for (const auto& s : p.segments) found |= s.name == out->segment;
+    if (!found) l["segment"].Fail("key '" + l.path() + ".segment': no segment '" + out->segment + "'");
+    out->thigh = Part(l["thigh"]);
+    out->shank = Part(l["shank"]);
+  }
+  p.attach_angle_rad = legs["attach_angle_below_lateral_deg"].AsDouble(0, 90) * kDeg;
+  ConfigNode rest = legs["rest"];
+  rest.CheckKeys({"thigh_elevation_deg", "knee_deg"});
+  p.thigh_elevation_rad = rest["thigh_elevation_deg"].AsDouble(-90, 90) * kDeg;
+  p.knee_rest_rad = rest["knee_deg"].AsDouble(0, 180) * kDeg;
+  ConfigNode range = legs["range"];
+  range.CheckKeys({"protraction_deg", "abduction_min_deg", "abduction_max_deg", "knee_min_deg",
+                   "knee_max_deg"});
+  p.protraction_range_rad = range["protraction_deg"].AsDouble(0, 90) * kDeg;
+  Range(range, "abduction_min_deg", "abduction_max_deg", &p.abduction_min_rad, &p.abduction_max_rad);
+  Range(range, "knee_min_deg", "knee_max_deg", &p.knee_min_rad, &p.knee_max_rad);
+  p.abduction_min_rad *= kDeg;
+  p.abduction_max_rad *= kDeg;
+  p.knee_min_rad *= kDeg;
+  p.knee_max_rad *= kDeg;
+  if (p.knee_rest_rad < p.knee_min_rad || p.knee_rest_rad > p.knee_max_rad)
+    rest["knee_deg"].Fail("key 'legs.rest.knee_deg': rest angle outside legs.range");
+
+  ConfigNode stops = root["joint_stops"];
+  stops.CheckKeys({"stiffness_Nmm_rad", "damping_Nmm_ms_rad"});
+  p.stop_stiffness = Positive(stops, "stiffness_Nmm_rad") * kNmm;
+  p.stop_damping = NonNegative(stops, "damping_Nmm_ms_rad") * kNmmMs;
+
+  ConfigNode mus = root["muscles"];
+  mus.CheckKeys({"protractor_retractor", "abductor_adductor", "extensor_flexor", "trunk",
+                 "neck_uses_trunk_row", "tail", "extra_damping_Nmm_ms"});
+  p.protractor_retractor = Muscle(mus["protractor_retractor"]);
+  p.abductor_adductor = Muscle(mus["abductor_adductor"]);
+  p.extensor_flexor = Muscle(mus["extensor_flexor"]);
+  p.trunk = Muscle(mus["trunk"]);
+  p.neck_uses_trunk_row = mus["neck_uses_trunk_row"].AsBool();
+  ConfigNode tail = mus["tail"];
+  if (!tail.IsSequence() || tail.size() != 8)
+    tail.Fail("key 'muscles.tail': expected a list of 8 rows (tail7 .. tail0)");
+  for (size_t i = 0; i < 8; ++i) p.tail.push_back(Muscle(tail.at(i)));
+  p.extra_damping = NonNegative(mus, "extra_damping_Nmm_ms") * kNmmMs;
+
+  ConfigNode g = root["ground"];
+  g.CheckKeys({"stiffness_N_m1_5", "dissipation_s_m", "foot_friction", "tail_friction",
+               "transition_velocity_m_s", "foot_down_threshold_body_weight"});
+  p.contact_stiffness = Positive(g, "stiffness_N_m1_5");
+  p.contact_dissipation = NonNegative(g, "dissipation_s_m");
+  p.foot_friction = NonNegative(g, "foot_friction");
+  p.tail_friction = NonNegative(g, "tail_friction");
+  p.transition_velocity = Positive(g, "transition_velocity_m_s");
+  p.foot_down_threshold_bw = Positive(g, "foot_down_threshold_body_weight");
+
+  ConfigNode w = root["water"];
+  w.CheckKeys({"density_kg_m3", "drag_across", "drag_along", "neutrally_buoyant"});
+  p.water_density = Positive(w, "density_kg_m3");
+  p.drag_across = NonNegative(w, "drag_across");
+  p.drag_along = NonNegative(w, "drag_along");
+  p.neutrally_buoyant = w["neutrally_buoyant"].AsBool();
+  return p;
+}
+
+ModelParams LoadModelFile(const std::string& path) { return LoadModel(ConfigNode::LoadFile(path)); }
+
+}  // namespace salamander

@@ -1,0 +1,392 @@
+#include "salamander/plugin_loader.hpp"
+
+#include <dirent.h>
+#include <dlfcn.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <set>
+#include <sstream>
+
+#include "salamander/plugin_api.h"
+
+namespace salamander {
+namespace {
+
+bool IsFile(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+std::string Dirname(const std::string& p) {
+  auto s = p.rfind('/');
+  return s == std::string::npos ? "." : p.substr(0, s);
+}
+// The file this library was loaded from (libsalamander.so or an executable).
+std::string ThisLibrary() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&ThisLibrary), &info) && info.dli_fname) {
+    char buf[4096];
+    if (realpath(info.dli_fname, buf)) return buf;
+    return info.dli_fname;
+  }
+  return "";
+}
+std::string Join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+const char* TypeName(salamander_param_type t) {
+  switch (t) {
+    case SALAMANDER_PARAM_DOUBLE: return "double";
+    case SALAMANDER_PARAM_INT: return "int";
+    case SALAMANDER_PARAM_BOOL: return "bool";
+    case SALAMANDER_PARAM_STRING: return "string";
+    case SALAMANDER_PARAM_LIST: return "list";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::vector<std::string> PluginSearchPath() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("SALAMANDER_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    for (std::string d; std::getline(ss, d, ':');)
+      if (!d.empty()) dirs.push_back(d);
+  }
+  const std::string lib = ThisLibrary();
+  // The build tree counts only for a library running from that build tree.
+  if (!lib.empty() && Dirname(lib) == SALAMANDER_BUILD_LIB_DIR) dirs.push_back(SALAMANDER_BUILD_PLUGIN_DIR);
+  if (!lib.empty()) {
+    // <prefix>/lib/libsalamander.so -> <prefix>/lib/salamander/plugins
+    std::string prefix = Dirname(Dirname(lib));
+    dirs.push_back(prefix + "/" + SALAMANDER_INSTALL_PLUGIN_SUBDIR);
+  }
+  return dirs;
+}
+
+std::vector<std::string> KnownPlugins() {
+  std::set<std::string> names;
+  for (const auto& d : PluginSearchPath()) {
+    DIR* dir = opendir(d.c_str());
+    if (!dir) continue;
+    while (dirent* e = readdir(dir)) {
+      std::string n = e->d_name;
+      if (n.size() > 3 && n.compare(n.size() - 3, 3, ".so") == 0) names.insert(n.substr(0, n.size() - 3));
+    }
+    closedir(dir);
+  }
+  return {names.begin(), names.end()};
+}
+
+std::string ResolvePlugin(const std::string& spec) {
+  if (spec.empty()) throw PluginError("no controller plugin given; known: " + Join(KnownPlugins()));
+  const bool is_path = spec.find('/') != std::string::npos ||
+                       (spec.size() > 3 && spec.compare(spec.size() - 3, 3, ".so") == 0);
+  if (is_path) {
+    if (!IsFile(spec)) throw PluginError("controller plugin '" + spec + "': file not found");
+    char buf[4096];
+    return realpath(spec.c_str(), buf) ? std::string(buf) : spec;
+  }
+  std::vector<std::string> tried;
+  for (const auto& d : PluginSearchPath()) {
+    const std::string p = d + "/" + spec + ".so";
+    if (IsFile(p)) return p;
+    tried.push_back(d);
+  }
+  throw PluginError("unknown controller '" + spec + "'; known: " + Join(KnownPlugins()) +
+                    " (searched: " + Join(tried, ":") + ")");
+}
+
+struct PluginController::Impl {
+  std::string path;
+  void* handle = nullptr;
+  const salamander_plugin* table = nullptr;
+  void* instance = nullptr;
+  size_t num_muscles = 0, num_joints = 0;
+  std::vector<std::string> muscle_names;
+  // Parameter storage kept alive for create().
+  std::vector<salamander_param_value> values;
+  std::vector<std::string> texts;
+  std::vector<std::vector<double>> lists;
+  std::string resolved_yaml;
+  std::vector<double> out;
+  mutable std::vector<const char*> tel_names;
+  mutable std::vector<double> tel_values;
+
+  std::string Who() const { return "controller plugin '" + path + "'"; }
+  [[noreturn]] void Fail(const std::string& what, double t) const {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " at t=%.6f s", t);
+    throw ControllerError(Who() + ": " + what + buf);
+  }
+};
+
+namespace {
+
+const salamander_plugin* OpenTable(const std::string& path, void** handle) {
+  void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) throw PluginError("controller plugin '" + path + "': cannot load: " + dlerror());
+  auto entry = reinterpret_cast<salamander_plugin_entry_fn>(dlsym(h, SALAMANDER_PLUGIN_ENTRY_SYMBOL));
+  if (!entry) {
+    dlclose(h);
+    throw PluginError("controller plugin '" + path + "': entry point '" SALAMANDER_PLUGIN_ENTRY_SYMBOL
+                      "' missing; is it a salamander plugin? (see salamander/plugin.hpp)");
+  }
+  const salamander_plugin* t = entry();
+  if (!t) {
+    dlclose(h);
+    throw PluginError("controller plugin '" + path + "': entry point returned no table");
+  }
+  if (t->abi_version != SALAMANDER_PLUGIN_ABI_VERSION) {
+    dlclose(h);
+    throw PluginError("controller plugin '" + path + "': plugin ABI version " +
+                      std::to_string(t->abi_version) + ", this host expects " +
+                      std::to_string(SALAMANDER_PLUGIN_ABI_VERSION) +
+                      "; rebuild the plugin against this libsalamander");
+  }
+  if (t->struct_size < sizeof(salamander_plugin)) {
+    dlclose(h);
+    throw PluginError("controller plugin '" + path + "': function table is " +
+                      std::to_string(t->struct_size) + " bytes, expected at least " +
+                      std::to_string(sizeof(salamander_plugin)) +
+                      "; rebuild the plugin against this libsalamander");
+  }
+  if (!t->name || !t->create || !t->destroy || !t->step || !t->reset || !t->state_size ||
+      !t->save_state || !t->restore_state || (t->num_params && !t->params)) {
+    dlclose(h);
+    throw PluginError("controller plugin '" + path + "': function table has null entries");
+  }
+  *handle = h;
+  return t;
+}
+
+std::vector<PluginParamInfo> Infos(const salamander_plugin* t) {
+  std::vector<PluginParamInfo> v;
+  for (size_t i = 0; i < t->num_params; ++i) {
+    const auto& p = t->params[i];
+    v.push_back({p.name, TypeName(p.type), p.unit ? p.unit : "", p.default_value ? p.default_value : "",
+                 p.doc ? p.doc : "", p.min, p.max});
+  }
+  return v;
+}
+
+}  // namespace
+
+std::vector<PluginParamInfo> DescribePlugin(const std::string& path, std::string* name) {
+  void* h = nullptr;
+  const salamander_plugin* t = OpenTable(path, &h);
+  auto v = Infos(t);
+  if (name) *name = t->name;
+  dlclose(h);
+  return v;
+}
+
+PluginController::PluginController(const std::string& path, const ConfigNode* params,
+                                   const ControllerSetup& setup)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = path;
+  m.table = OpenTable(path, &m.handle);
+  const salamander_plugin* t = m.table;
+  const std::string who = m.Who();
+
+  // Validate the config section against the declared parameters.
+  ConfigNode section = params && !params->IsNull() ? *params : ConfigNode::LoadString("{}", "<defaults>");
+  if (!section.IsMap()) section.Fail("controller parameters of " + who + " must be a map");
+  std::vector<std::string> declared;
+  for (size_t i = 0; i < t->num_params; ++i) declared.push_back(t->params[i].name);
+  for (const auto& key : section.Keys()) {
+    bool ok = false;
+    for (const auto& d : declared) ok |= d == key;
+    if (!ok)
+      section[key].Fail("unknown parameter '" + key + "' for " + who + "; declared: " + Join(declared));
+  }
+  m.values.resize(t->num_params);
+  m.texts.resize(t->num_params);
+  m.lists.resize(t->num_params);
+  std::ostringstream yaml;
+  for (size_t i = 0; i < t->num_params; ++i) {
+    const salamander_param_decl& d = t->params[i];
+    ConfigNode node = section.Has(d.name)
+                          ? section[d.name]
+                          : ConfigNode::LoadString(std::string("v: ") + (d.default_value ? d.default_value : "~"),
+                                                   who + " default of '" + d.name + "'")["v"];
+    salamander_param_value& v = m.values[i];
+    v.name = d.name;
+    v.type = d.type;
+    const std::string ctx = "parameter '" + std::string(d.name) + "' of " + who;
+    auto range = [&](double x, const ConfigNode& n) {
+      if (x < d.min || x > d.max) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "; expected %g to %g", d.min, d.max);
+        n.Fail(ctx + ": value " + n.Text() + " out of range" + buf);
+      }
+    };
+    try {
+      switch (d.type) {
+        case SALAMANDER_PARAM_DOUBLE:
+          v.number = node.AsDouble();
+          range(v.number, node);
+          yaml << d.name << ": " << node.Text() << "\n";
+          break;
+        case SALAMANDER_PARAM_INT:
+          v.number = static_cast<double>(node.AsInt());
+          range(v.number, node);
+          yaml << d.name << ": " << node.Text() << "\n";
+          break;
+        case SALAMANDER_PARAM_BOOL:
+          v.number = node.AsBool() ? 1 : 0;
+          yaml << d.name << ": " << (v.number ? "true" : "false") << "\n";
+          break;
+        case SALAMANDER_PARAM_STRING:
+          m.texts[i] = node.AsString();
+          yaml << d.name << ": " << m.texts[i] << "\n";
+          break;
+        case SALAMANDER_PARAM_LIST:
+          m.lists[i] = node.AsDoubles();
+          yaml << d.name << ": [";
+          for (size_t k = 0; k < m.lists[i].size(); ++k) {
+            range(m.lists[i][k], node.at(k));
+            yaml << (k ? ", " : "") << node.at(k).Text();
+          }
+          yaml << "]\n";
+          break;
+      }
+    } catch (const ConfigError& e) {
+      throw ConfigError(e.file(), e.line(), e.message().find(who) == std::string::npos
+                                                ? e.message() + " (" + ctx + ")"
+                                                : e.message());
+    }
+  }
+  for (size_t i = 0; i < t->num_params; ++i) {
+    m.values[i].text = m.texts[i].c_str();
+    m.values[i].list = m.lists[i].data();
+    m.values[i].list_size = m.lists[i].size();
+  }
+  m.resolved_yaml = yaml.str();
+
+  std::vector<const char*> mn, jn;
+  for (const auto& s : setup.muscle_names) mn.push_back(s.c_str());
+  for (const auto& s : setup.joint_names) jn.push_back(s.c_str());
+  m.muscle_names = setup.muscle_names;
+  m.num_muscles = mn.size();
+  m.num_joints = jn.size();
+  salamander_create_args args{mn.size(), mn.data(), jn.size(), jn.data(), setup.control_step_s,
+                              setup.seed, m.values.size(), m.values.data()};
+  char err[1024] = {0};
+  int rc = SALAMANDER_ERROR;
+  try {
+    rc = t->create(&args, &m.instance, err, sizeof err);
+  } catch (...) {
+    std::snprintf(err, sizeof err, "create() threw an exception across the C boundary");
+  }
+  if (rc != SALAMANDER_OK || !m.instance) {
+    m.instance = nullptr;
+    dlclose(m.handle);
+    m.handle = nullptr;
+    throw PluginError(who + ": create failed: " + (err[0] ? err : "no message"));
+  }
+  m.out.assign(m.num_muscles, 0.0);
+}
+
+PluginController::~PluginController() {
+  if (impl_->instance) impl_->table->destroy(impl_->instance);
+  // The handle stays open: a plugin's code may still back static data we hold (names).
+}
+
+void PluginController::Step(const Sensors& s, std::vector<double>& activations) {
+  Impl& m = *impl_;
+  if (s.joint_angle_rad.size() != m.num_joints || s.joint_rate_rad_s.size() != m.num_joints)
+    m.Fail("sensor snapshot has the wrong number of joints", s.time_s);
+  salamander_sensors in{};
+  in.time_s = s.time_s;
+  in.num_joints = m.num_joints;
+  in.joint_angle_rad = s.joint_angle_rad.data();
+  in.joint_rate_rad_s = s.joint_rate_rad_s.data();
+  for (int k = 0; k < 3; ++k) {
+    in.com_m[k] = s.com_m[k];
+    in.com_velocity_m_s[k] = s.com_velocity_m_s[k];
+  }
+  in.heading_rad = s.heading_rad;
+  for (int k = 0; k < 4; ++k) {
+    in.foot_force_N[k] = s.foot_force_N[k];
+    in.foot_down[k] = s.foot_down[k];
+  }
+  char err[1024] = {0};
+  int rc = SALAMANDER_ERROR;
+  // Sentinel: a plugin that writes fewer values than asked leaves NaN behind.
+  std::fill(m.out.begin(), m.out.end(), std::nan(""));
+  try {
+    rc = m.table->step(m.instance, &in, m.out.data(), m.num_muscles, err, sizeof err);
+  } catch (const std::exception& e) {
+    m.Fail(std::string("step threw an exception across the C boundary: ") + e.what(), s.time_s);
+  } catch (...) {
+    m.Fail("step threw an exception across the C boundary", s.time_s);
+  }
+  if (rc != SALAMANDER_OK) m.Fail(std::string("step failed: ") + (err[0] ? err : "no message"), s.time_s);
+  for (size_t i = 0; i < m.num_muscles; ++i) {
+    const double e = m.out[i];
+    if (std::isnan(e))
+      m.Fail("step returned NaN (or left unset) for muscle '" + m.muscle_names[i] + "'", s.time_s);
+    if (e < 0 || e > 1) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%g", e);
+      m.Fail("step returned activation " + std::string(buf) + " for muscle '" + m.muscle_names[i] +
+                 "'; expected a value in [0, 1]",
+             s.time_s);
+    }
+  }
+  activations = m.out;
+}
+
+void PluginController::Reset() {
+  char err[1024] = {0};
+  if (impl_->table->reset(impl_->instance, err, sizeof err) != SALAMANDER_OK)
+    throw ControllerError(impl_->Who() + ": reset failed: " + err);
+}
+
+std::vector<uint8_t> PluginController::SaveState() const {
+  char err[1024] = {0};
+  size_t n = 0;
+  if (impl_->table->state_size(impl_->instance, &n, err, sizeof err) != SALAMANDER_OK)
+    throw ControllerError(impl_->Who() + ": state_size failed: " + err);
+  std::vector<uint8_t> buf(n);
+  if (impl_->table->save_state(impl_->instance, buf.data(), n, err, sizeof err) != SALAMANDER_OK)
+    throw ControllerError(impl_->Who() + ": save_state failed: " + err);
+  return buf;
+}
+
+void PluginController::RestoreState(const std::vector<uint8_t>& state) {
+  char err[1024] = {0};
+  if (impl_->table->restore_state(impl_->instance, state.data(), state.size(), err, sizeof err) !=
+      SALAMANDER_OK)
+    throw ControllerError(impl_->Who() + ": restore_state failed: " + err);
+}
+
+std::vector<std::pair<std::string, double>> PluginController::Telemetry() const {
+  std::vector<std::pair<std::string, double>> v;
+  if (!impl_->table->telemetry) return v;
+  size_t n = impl_->table->telemetry(impl_->instance, nullptr, nullptr, 0);
+  impl_->tel_names.assign(n, nullptr);
+  impl_->tel_values.assign(n, 0.0);
+  n = std::min(n, impl_->table->telemetry(impl_->instance, impl_->tel_names.data(),
+                                          impl_->tel_values.data(), n));
+  for (size_t i = 0; i < n; ++i)
+    if (impl_->tel_names[i]) v.emplace_back(impl_->tel_names[i], impl_->tel_values[i]);
+  return v;
+}
+
+std::string PluginController::name() const { return impl_->table->name; }
+const std::string& PluginController::path() const { return impl_->path; }
+std::string PluginController::version() const {
+  return impl_->table->version ? impl_->table->version : "";
+}
+std::vector<PluginParamInfo> PluginController::params() const { return Infos(impl_->table); }
+std::string PluginController::ResolvedParamsYaml() const { return impl_->resolved_yaml; }
+
+}  // namespace salamander

@@ -1,0 +1,397 @@
+#include "salamander/trial.hpp"
+
+#include <dlfcn.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "salamander/plugin_loader.hpp"
+
+#ifndef SALAMANDER_SOURCE_CONFIG_DIR
+#define SALAMANDER_SOURCE_CONFIG_DIR ""
+#endif
+
+namespace salamander {
+
+const char* LibraryVersion() { return SALAMANDER_VERSION; }
+
+namespace {
+
+bool IsFile(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+std::string Dirname(const std::string& p) {
+  auto s = p.rfind('/');
+  return s == std::string::npos ? "." : p.substr(0, s);
+}
+std::string ThisLibrary() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&ThisLibrary), &info) && info.dli_fname) {
+    char buf[4096];
+    if (realpath(info.dli_fname, buf)) return buf;
+    return info.dli_fname;
+  }
+  return "";
+}
+
+TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector<std::string>& sets) {
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const std::string source = "--set " + std::to_string(i + 1);
+    auto kv = ParseSetArgument(sets[i], source);
+    root.Set(kv.first, kv.second, source);
+  }
+  TrialConfig c;
+  c.root = root;
+  c.file = file;
+  root.CheckKeys({"trial", "simulation", "telemetry", "controller"});
+  if (!root.Has("trial")) root.Set("trial", "{}", file);
+  ConfigNode trial = root["trial"];
+  trial.CheckKeys({"environment", "duration_s", "seed", "perturb", "stimulation_end_s",
+                   "cycle_period_s", "control_step_s"});
+  const std::string env = trial.GetString("environment", "ground");
+  try {
+    c.sim.environment = ParseEnvironment(env);
+  } catch (const std::invalid_argument& e) {
+    trial["environment"].Fail(std::string("key 'trial.environment': ") + e.what());
+  }
+  c.duration_s = trial.GetDouble("duration_s", 10.0);
+  if (!(c.duration_s > 0)) trial["duration_s"].Fail("key 'trial.duration_s': expected a positive duration");
+  const int64_t seed = trial.GetInt("seed", 1);
+  if (seed < 0) trial["seed"].Fail("key 'trial.seed': expected a non-negative integer");
+  c.sim.seed = static_cast<uint64_t>(seed);
+  c.sim.perturb = trial.GetBool("perturb", true);
+  if (trial.Has("stimulation_end_s")) c.stimulation_end_s = trial["stimulation_end_s"].AsDouble(0, 1e6);
+  if (trial.Has("cycle_period_s")) c.cycle_period_s = trial["cycle_period_s"].AsDouble(1e-3, 1e3);
+  c.sim.control_step_s = trial.Has("control_step_s") ? trial["control_step_s"].AsDouble(1e-5, 0.1)
+                                                     : trial.GetDouble("control_step_s", 1e-3);
+
+  if (!root.Has("simulation")) root.Set("simulation", "{}", file);
+  ConfigNode sim = root["simulation"];
+  sim.CheckKeys({"integrator", "accuracy", "max_step_s", "min_step_s", "max_steps_per_tick"});
+  c.sim.integrator.method = sim.GetString("integrator", c.sim.integrator.method);
+  c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
+                                                  : sim.GetDouble("accuracy", c.sim.integrator.accuracy);
+  c.sim.integrator.max_step_s = sim.GetDouble("max_step_s", 0.0);
+  c.sim.integrator.min_step_s = sim.GetDouble("min_step_s", c.sim.integrator.min_step_s);
+  c.sim.integrator.max_steps_per_tick =
+      static_cast<int>(sim.GetInt("max_steps_per_tick", c.sim.integrator.max_steps_per_tick));
+
+  if (!root.Has("telemetry")) root.Set("telemetry", "{}", file);
+  ConfigNode tel = root["telemetry"];
+  tel.CheckKeys({"period_s", "channel_prefix"});
+  c.telemetry_period_s = tel.GetDouble("period_s", c.telemetry_period_s);
+  const double ratio = c.telemetry_period_s / c.sim.control_step_s;
+  if (!(ratio >= 1) || std::abs(ratio - std::round(ratio)) > 1e-9)
+    tel["period_s"].Fail("key 'telemetry.period_s': " + tel["period_s"].Text() +
+                         " s is not a whole number of control steps (" +
+                         std::to_string(c.sim.control_step_s) + " s)");
+  c.channel_prefix = tel.GetString("channel_prefix", c.channel_prefix);
+
+  if (!root.Has("controller")) root.Set("controller", "{plugin: tonic}", file);
+  ConfigNode ctl = root["controller"];
+  if (!ctl.IsMap()) ctl.Fail("key 'controller': expected a map with 'plugin'");
+  c.controller = ctl.GetString("plugin", "tonic");
+  // The plugin's own section is controller.<name> (name = file stem for a path).
+  std::string stem = c.controller;
+  if (auto s = stem.rfind('/'); s != std::string::npos) stem = stem.substr(s + 1);
+  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".so") == 0) stem.resize(stem.size() - 3);
+  for (const auto& key : ctl.Keys()) {
+    if (key == "plugin") continue;
+    if (key != stem)
+      ctl[key].Fail("key 'controller." + key + "': the section for plugin '" + c.controller +
+                    "' is 'controller." + stem + "'");
+  }
+  if (ctl.Has(stem)) {
+    c.has_controller_section = true;
+    c.controller_section = ctl[stem];
+  }
+  return c;
+}
+
+// Binary snapshot: magic, then length-prefixed blocks.
+void PutBlock(std::ostream& o, const std::string& bytes) {
+  const uint64_t n = bytes.size();
+  o.write(reinterpret_cast<const char*>(&n), sizeof n);
+  o.write(bytes.data(), static_cast<std::streamsize>(n));
+}
+std::string GetBlock(std::istream& in, const std::string& path) {
+  uint64_t n = 0;
+  in.read(reinterpret_cast<char*>(&n), sizeof n);
+  if (!in || n > (1ull << 32)) throw std::runtime_error("snapshot '" + path + "' is truncated or corrupt");
+  std::string s(n, '\0');
+  in.read(&s[0], static_cast<std::streamsize>(n));
+  if (!in) throw std::runtime_error("snapshot '" + path + "' is truncated");
+  return s;
+}
+
+template <class T>
+void Put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+T Get(const std::string& in, size_t& pos) {
+  if (pos + sizeof(T) > in.size()) throw std::runtime_error("snapshot samples truncated");
+  T v;
+  std::memcpy(&v, in.data() + pos, sizeof v);
+  pos += sizeof v;
+  return v;
+}
+void PutVec(std::string& out, const std::vector<double>& v) {
+  Put<uint64_t>(out, v.size());
+  for (double d : v) Put(out, d);
+}
+std::vector<double> GetVec(const std::string& in, size_t& pos) {
+  const uint64_t n = Get<uint64_t>(in, pos);
+  if (n > in.size()) throw std::runtime_error("snapshot samples corrupt");
+  std::vector<double> v(n);
+  for (auto& d : v) d = Get<double>(in, pos);
+  return v;
+}
+
+std::string PackSamples(const std::vector<Sample>& samples) {
+  std::string out;
+  Put<uint64_t>(out, samples.size());
+  for (const Sample& s : samples) {
+    Put(out, s.utime);
+    Put(out, s.time_s);
+    Put<uint64_t>(out, s.segments.size());
+    for (const auto& p : s.segments) {
+      for (double d : p.position_m) Put(out, d);
+      for (double d : p.quaternion) Put(out, d);
+    }
+    PutVec(out, s.joint_angle_rad);
+    PutVec(out, s.joint_rate_rad_s);
+    for (double d : s.com_m) Put(out, d);
+    for (double d : s.com_velocity_m_s) Put(out, d);
+    Put(out, s.heading_rad);
+    PutVec(out, s.trunk_dorsal_z);
+    Put(out, s.lowest_body_z_m);
+    for (double d : s.foot_force_N) Put(out, d);
+    for (const auto& p : s.foot_position_m)
+      for (double d : p) Put(out, d);
+    for (uint8_t b : s.foot_down) Put(out, b);
+    PutVec(out, s.activation);
+    Put(out, s.muscle_work_J);
+    Put(out, s.kinetic_energy_J);
+  }
+  return out;
+}
+
+std::vector<Sample> UnpackSamples(const std::string& in) {
+  size_t pos = 0;
+  const uint64_t n = Get<uint64_t>(in, pos);
+  std::vector<Sample> out;
+  for (uint64_t i = 0; i < n; ++i) {
+    Sample s;
+    s.utime = Get<int64_t>(in, pos);
+    s.time_s = Get<double>(in, pos);
+    s.segments.resize(Get<uint64_t>(in, pos));
+    for (auto& p : s.segments) {
+      for (double& d : p.position_m) d = Get<double>(in, pos);
+      for (double& d : p.quaternion) d = Get<double>(in, pos);
+    }
+    s.joint_angle_rad = GetVec(in, pos);
+    s.joint_rate_rad_s = GetVec(in, pos);
+    for (double& d : s.com_m) d = Get<double>(in, pos);
+    for (double& d : s.com_velocity_m_s) d = Get<double>(in, pos);
+    s.heading_rad = Get<double>(in, pos);
+    s.trunk_dorsal_z = GetVec(in, pos);
+    s.lowest_body_z_m = Get<double>(in, pos);
+    for (double& d : s.foot_force_N) d = Get<double>(in, pos);
+    for (auto& p : s.foot_position_m)
+      for (double& d : p) d = Get<double>(in, pos);
+    for (uint8_t& b : s.foot_down) b = Get<uint8_t>(in, pos);
+    s.activation = GetVec(in, pos);
+    s.muscle_work_J = Get<double>(in, pos);
+    s.kinetic_energy_J = Get<double>(in, pos);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+constexpr const char* kSnapshotMagic = "salamander-snapshot-1";
+
+double FrequencyOf(const std::vector<std::pair<std::string, double>>& tel) {
+  for (const auto& kv : tel)
+    if (kv.first == "frequency_Hz") return kv.second;
+  return 0;
+}
+
+}  // namespace
+
+TrialConfig LoadTrialConfig(const std::string& path, const std::vector<std::string>& sets) {
+  return FromRoot(ConfigNode::LoadFile(path), path, sets);
+}
+
+TrialConfig LoadTrialConfigNode(ConfigNode root, const std::vector<std::string>& sets) {
+  const std::string file = root.file();
+  return FromRoot(root, file, sets);
+}
+
+TrialConfig LoadTrialConfigString(const std::string& text, const std::string& source,
+                                  const std::vector<std::string>& sets) {
+  return FromRoot(ConfigNode::LoadString(text, source), source, sets);
+}
+
+std::string FindConfigFile(const std::string& spec) {
+  std::vector<std::string> tried;
+  auto candidates = [&](const std::string& dir) {
+    std::vector<std::string> c;
+    const std::string base = dir.empty() ? spec : dir + "/" + spec;
+    c.push_back(base);
+    c.push_back(base + ".yaml");
+    if (!dir.empty()) c.push_back(dir + "/trials/" + spec + ".yaml");
+    return c;
+  };
+  std::vector<std::string> dirs = {""};
+  if (const char* env = std::getenv("SALAMANDER_CONFIG_PATH")) {
+    std::stringstream ss(env);
+    for (std::string d; std::getline(ss, d, ':');)
+      if (!d.empty()) dirs.push_back(d);
+  }
+  const std::string lib = ThisLibrary();
+  const std::string src = SALAMANDER_SOURCE_CONFIG_DIR;
+  // The source tree's config counts only for a library running from its build tree.
+  if (!lib.empty() && Dirname(lib) == SALAMANDER_BUILD_LIB_DIR) dirs.push_back(src);
+  if (!lib.empty()) dirs.push_back(Dirname(Dirname(lib)) + "/" + SALAMANDER_INSTALL_CONFIG_SUBDIR);
+  for (const auto& d : dirs)
+    for (const auto& c : candidates(d)) {
+      if (IsFile(c)) return c;
+      tried.push_back(c);
+    }
+  std::string t;
+  for (const auto& x : tried) t += "\n  " + x;
+  throw std::runtime_error("config '" + spec + "' not found; tried:" + t);
+}
+
+MetricsOptions TrialMetricsOptions(const TrialConfig& c, const Simulation& sim, double freq) {
+  MetricsOptions o;
+  o.cycle_period_s = c.cycle_period_s > 0 ? c.cycle_period_s : (freq > 0 ? 1.0 / freq : 0.0);
+  o.on_ground = c.sim.environment == Environment::kGround;
+  o.body_length_m = sim.body_length_m();
+  o.total_mass_kg = sim.total_mass_kg();
+  o.stimulation_end_s = c.stimulation_end_s;
+  return o;
+}
+
+TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Controller& controller,
+                     const TrialOptions& options) {
+  TrialResult r;
+  Simulation sim(model, config.sim);
+  r.foot_down_threshold_N = sim.foot_down_threshold_N();
+  r.sim_description = sim.Describe();
+  const double dt = config.sim.control_step_s;
+  const double duration = options.duration_override_s > 0 ? options.duration_override_s : config.duration_s;
+  const int64_t n_ticks = static_cast<int64_t>(std::llround(duration / dt));
+  const int64_t period = static_cast<int64_t>(std::llround(config.telemetry_period_s / dt));
+  const int64_t snapshot_tick =
+      options.snapshot_at_s >= 0 ? static_cast<int64_t>(std::llround(options.snapshot_at_s / dt)) : -1;
+  if (snapshot_tick >= 0 && options.snapshot_path.empty())
+    throw std::invalid_argument("a snapshot time needs a snapshot file");
+
+  std::vector<std::pair<std::string, double>> tel;
+  auto record = [&]() {
+    r.samples.push_back(sim.CurrentSample());
+    tel = controller.Telemetry();
+    for (auto* o : options.observers) o->OnSample(r.samples.back(), tel);
+  };
+  if (!options.resume_path.empty()) {
+    std::ifstream in(options.resume_path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot open snapshot '" + options.resume_path + "'");
+    std::string magic(std::strlen(kSnapshotMagic), '\0');
+    in.read(&magic[0], static_cast<std::streamsize>(magic.size()));
+    if (magic != kSnapshotMagic)
+      throw std::runtime_error("'" + options.resume_path + "' is not a salamander snapshot");
+    const std::string hash = GetBlock(in, options.resume_path);
+    if (hash != HashText(config.root.Dump()))
+      throw std::runtime_error("snapshot '" + options.resume_path +
+                               "' was taken with another config (hash " + hash + ")");
+    sim.RestoreState(GetBlock(in, options.resume_path));
+    const std::string cs = GetBlock(in, options.resume_path);
+    controller.RestoreState(std::vector<uint8_t>(cs.begin(), cs.end()));
+    r.samples = UnpackSamples(GetBlock(in, options.resume_path));
+    tel = controller.Telemetry();
+  } else {
+    record();
+  }
+
+  std::vector<double> act(sim.num_muscles(), 0.0);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double sim0 = sim.time_s();
+  const int64_t progress_every = std::max<int64_t>(1, n_ticks / 100);
+  while (sim.tick() < n_ticks) {
+    if (options.stop_flag && *options.stop_flag) {
+      r.status = "interrupted";
+      r.diagnosis = "interrupted by a signal";
+      break;
+    }
+    try {
+      controller.Step(sim.CurrentSensors(), act);
+      if (act.size() != sim.num_muscles())
+        throw ControllerError("controller '" + controller.name() + "' returned " +
+                              std::to_string(act.size()) + " activations, expected " +
+                              std::to_string(sim.num_muscles()));
+      for (size_t i = 0; i < act.size(); ++i)
+        if (!(act[i] >= 0 && act[i] <= 1)) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "controller '%s' returned activation %g for muscle '%s' at t=%.6f s; expected [0, 1]",
+                        controller.name().c_str(), act[i], sim.muscle_names()[i].c_str(), sim.time_s());
+          throw ControllerError(buf);
+        }
+      sim.SetActivations(act);
+    } catch (const std::exception& e) {
+      r.status = "controller_failed";
+      r.diagnosis = e.what();
+      break;
+    }
+    try {
+      sim.Step();
+    } catch (const DivergenceError& e) {
+      r.status = "diverged";
+      r.diagnosis = e.what();
+      break;
+    }
+    if (sim.tick() % period == 0) record();
+    if (sim.tick() == snapshot_tick) {
+      std::ofstream out(options.snapshot_path, std::ios::binary | std::ios::trunc);
+      if (!out) throw std::runtime_error("cannot write snapshot '" + options.snapshot_path + "'");
+      out.write(kSnapshotMagic, static_cast<std::streamsize>(std::strlen(kSnapshotMagic)));
+      PutBlock(out, HashText(config.root.Dump()));
+      PutBlock(out, sim.SaveState());
+      auto cs = controller.SaveState();
+      PutBlock(out, std::string(cs.begin(), cs.end()));
+      PutBlock(out, PackSamples(r.samples));
+      if (!out) throw std::runtime_error("cannot write snapshot '" + options.snapshot_path + "'");
+    }
+    if (options.progress && sim.tick() % progress_every == 0) options.progress(sim.time_s(), duration);
+    if (options.realtime_factor > 0) {
+      const double target = (sim.time_s() - sim0) / options.realtime_factor;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      if (target > wall) std::this_thread::sleep_for(std::chrono::duration<double>(target - wall));
+    }
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.sim_time_s = sim.time_s();
+  r.real_time_factor = r.wall_s > 0 ? (r.sim_time_s - sim0) / r.wall_s : 0;
+  r.integrator_steps = sim.integrator_steps();
+  // The last state is always recorded, so the log ends where the trial ended.
+  if (r.samples.empty() || r.samples.back().utime != static_cast<int64_t>(std::llround(sim.time_s() * 1e6)))
+    record();
+  for (auto* o : options.observers) o->OnEnd(r.samples.back(), r.status, r.diagnosis);
+  try {
+    r.metrics = ComputeMetrics(r.samples, TrialMetricsOptions(config, sim, FrequencyOf(tel)));
+    r.has_metrics = true;
+  } catch (const std::exception&) {
+    r.has_metrics = false;
+  }
+  return r;
+}
+
+}  // namespace salamander

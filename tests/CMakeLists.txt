@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# salamander_test(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s])
+# Each test file is a GoogleTest binary; its cases are discovered into ctest.
+function(salamander_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    SALAMANDER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SALAMANDER_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    SALAMANDER_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  salamander_strict(${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+endfunction()
+
+file(GLOB _test_cmake CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(_f ${_test_cmake})
+  include(${_f})
+endforeach()

@@ -1,0 +1,6 @@
+# Physics of the body (Simbody model) and the config layer: numbers with tolerances.
+salamander_test(test_body SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_body.cpp LIBS salamander::salamander
+  LABELS physics TIMEOUT 900)
+salamander_test(test_model_config SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_model_config.cpp
+  LIBS salamander::salamander)
+salamander_test(test_config SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_config.cpp LIBS salamander_core)

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the build to a temporary prefix, builds a consumer project against it in Release
+# (NDEBUG) with find_package(salamander), and runs it; then has the installed salamander-sim
+# load an out-of-tree plugin by path and `prescribed` by name from the install prefix.
+set -euo pipefail
+build=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
+cmake -S "$src/tests/consumer" -B "$tmp/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$tmp/prefix" > "$tmp/configure.log"
+cmake --build "$tmp/build" > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
+grep -q -- "-DNDEBUG" "$tmp/build/compile_commands.json" 2>/dev/null || \
+  grep -rq -- "-DNDEBUG" "$tmp/build/build.ninja"
+"$tmp/build/consumer"
+unset SALAMANDER_PLUGIN_PATH SALAMANDER_CONFIG_PATH
+cd "$tmp"
+sim="$tmp/prefix/bin/salamander-sim"
+"$sim" --version
+"$sim" --config standing --controller "$tmp/build/consumer_plugin.so" \
+  --set controller.consumer_plugin.level=0.05 --duration 0.2 --summary-json "$tmp/out.json" 2> "$tmp/err1.log"
+grep -q "\"status\": \"ok\"" "$tmp/out.json"
+grep -q "consumer_plugin.so" "$tmp/err1.log"
+# `prescribed` by name: the installed library searches only its own prefix.
+"$sim" --config standing --controller prescribed --print-config > "$tmp/print.txt"
+grep -q "# controller 'prescribed' from $tmp/prefix/lib/salamander/plugins/prescribed.so" "$tmp/print.txt"
+echo "consumer test passed"

@@ -1,0 +1,612 @@
+// Unit tests of the trial metrics (salamander/metrics.hpp) on synthetic trajectories whose
+// answers are known in closed form.
+#include "salamander/metrics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using salamander::ComputeMetrics;
+using salamander::Metrics;
+using salamander::MetricsOptions;
+using salamander::MetricsToJson;
+using salamander::Sample;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = 180.0 / kPi;
+
+// A trial of n_samples samples at spacing dt; fill() sets what the test needs on top of an
+// upright, above-ground animal standing at the origin.
+std::vector<Sample> MakeTrial(double dt, int n_samples,
+                              const std::function<void(Sample&, int, double)>& fill) {
+  std::vector<Sample> out(static_cast<size_t>(n_samples));
+  for (int i = 0; i < n_samples; ++i) {
+    Sample& s = out[static_cast<size_t>(i)];
+    s.time_s = i * dt;
+    s.utime = static_cast<int64_t>(std::llround(s.time_s * 1e6));
+    s.trunk_dorsal_z.assign(5, 1.0);
+    s.lowest_body_z_m = 0.002;
+    fill(s, i, s.time_s);
+  }
+  return out;
+}
+
+// Foot pattern on the sample grid: foot k is down when ((i - offset[k]) mod period) < down[k].
+struct FootPattern {
+  int period;  // samples per cycle
+  std::array<int, 4> down;
+  std::array<int, 4> offset;
+  void Apply(Sample& s, int i) const {
+    for (int k = 0; k < 4; ++k) {
+      const int ph = ((i - offset[k]) % period + period) % period;
+      s.foot_down[k] = ph < down[k] ? 1 : 0;
+      s.foot_force_N[k] = s.foot_down[k] ? 0.1 : 0.0;
+    }
+  }
+};
+
+// 1 ms samples, T = 0.5 s, 5 s, x = v t with a lateral sway of one cycle period, the foot
+// pattern below (duty 0.75, 0.75, 0.6, 0.6; lf/rh and rf/lh in phase pairs half a cycle apart)
+// and muscle work growing linearly to 0.02 J.
+constexpr double kWalkDt = 1e-3;
+constexpr int kWalkSamples = 5001;  // t = 0 .. 5 s
+constexpr double kWalkT = 0.5;
+constexpr double kWalkV = 0.05;
+constexpr double kWalkWork = 0.02;
+const FootPattern kWalkFeet{500, {375, 375, 300, 300}, {0, 250, 250, 0}};
+
+std::vector<Sample> MakeWalk(double v = kWalkV, int n_samples = kWalkSamples,
+                             const FootPattern& feet = kWalkFeet) {
+  const double t_end = (n_samples - 1) * kWalkDt;
+  return MakeTrial(kWalkDt, n_samples, [&](Sample& s, int i, double t) {
+    s.com_m = {v * t, 0.003 * std::sin(2 * kPi * t / kWalkT), 0.01};
+    s.heading_rad = 0;
+    s.muscle_work_J = kWalkWork * t / t_end;
+    feet.Apply(s, i);
+  });
+}
+
+MetricsOptions WalkOptions() {
+  MetricsOptions o;
+  o.cycle_period_s = kWalkT;
+  return o;
+}
+
+// A circle of radius v/omega, starting at the origin along +x, turning left (omega > 0) or
+// right (omega < 0), 10 ms samples, 5 s.
+std::vector<Sample> MakeCircle(double omega, double v = 0.05, double duration = 5.0) {
+  const double dt = 0.01;
+  const int n = static_cast<int>(std::lround(duration / dt)) + 1;
+  const double r = v / std::abs(omega);
+  const double side = omega > 0 ? 1.0 : -1.0;
+  return MakeTrial(dt, n, [&](Sample& s, int, double t) {
+    const double th = std::abs(omega) * t;
+    s.com_m = {r * std::sin(th), side * r * (1 - std::cos(th)), 0.01};
+    s.heading_rad = omega * t;
+    s.foot_down = {1, 1, 1, 1};
+  });
+}
+
+// --- a tiny strict JSON parser, enough to check MetricsToJson's output -----------------------
+class JsonChecker {
+ public:
+  explicit JsonChecker(const std::string& s) : s_(s) {}
+  // True if the whole text is one JSON object; fills the top-level keys in order.
+  bool Parse(std::vector<std::string>& top_keys) {
+    Ws();
+    if (!Object(&top_keys)) return false;
+    Ws();
+    return p_ == s_.size();
+  }
+
+ private:
+  void Ws() {
+    while (p_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[p_]))) ++p_;
+  }
+  bool Lit(const char* w) {
+    const std::string word(w);
+    if (s_.compare(p_, word.size(), word) != 0) return false;
+    p_ += word.size();
+    return true;
+  }
+  bool String(std::string* out) {
+    if (p_ >= s_.size() || s_[p_] != '"') return false;
+    ++p_;
+    std::string v;
+    while (p_ < s_.size() && s_[p_] != '"') {
+      const unsigned char c = static_cast<unsigned char>(s_[p_]);
+      if (c < 0x20) return false;
+      if (c == '\\') {
+        ++p_;
+        if (p_ >= s_.size()) return false;
+        const char e = s_[p_];
+        if (e == 'u') {
+          for (int k = 1; k <= 4; ++k) {
+            if (p_ + k >= s_.size() || !std::isxdigit(static_cast<unsigned char>(s_[p_ + k])))
+              return false;
+          }
+          p_ += 4;
+        } else if (std::string("\"\\/bfnrt").find(e) == std::string::npos) {
+          return false;
+        }
+        v += '?';
+      } else {
+        v += static_cast<char>(c);
+      }
+      ++p_;
+    }
+    if (p_ >= s_.size()) return false;
+    ++p_;
+    if (out) *out = v;
+    return true;
+  }
+  bool Number() {
+    const size_t start = p_;
+    if (p_ < s_.size() && s_[p_] == '-') ++p_;
+    if (p_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[p_]))) return false;
+    if (s_[p_] == '0') {
+      ++p_;
+    } else {
+      while (p_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p_]))) ++p_;
+    }
+    if (p_ < s_.size() && s_[p_] == '.') {
+      ++p_;
+      if (p_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[p_]))) return false;
+      while (p_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p_]))) ++p_;
+    }
+    if (p_ < s_.size() && (s_[p_] == 'e' || s_[p_] == 'E')) {
+      ++p_;
+      if (p_ < s_.size() && (s_[p_] == '+' || s_[p_] == '-')) ++p_;
+      if (p_ >= s_.size() || !std::isdigit(static_cast<unsigned char>(s_[p_]))) return false;
+      while (p_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[p_]))) ++p_;
+    }
+    return p_ > start;
+  }
+  bool Value() {
+    Ws();
+    if (p_ >= s_.size()) return false;
+    const char c = s_[p_];
+    if (c == '{') return Object(nullptr);
+    if (c == '"') return String(nullptr);
+    if (c == 't') return Lit("true");
+    if (c == 'f') return Lit("false");
+    if (c == 'n') return Lit("null");
+    return Number();
+  }
+  bool Object(std::vector<std::string>* keys) {
+    if (p_ >= s_.size() || s_[p_] != '{') return false;
+    ++p_;
+    Ws();
+    if (p_ < s_.size() && s_[p_] == '}') {
+      ++p_;
+      return true;
+    }
+    while (true) {
+      Ws();
+      std::string key;
+      if (!String(&key)) return false;
+      if (keys) keys->push_back(key);
+      Ws();
+      if (p_ >= s_.size() || s_[p_] != ':') return false;
+      ++p_;
+      if (!Value()) return false;
+      Ws();
+      if (p_ >= s_.size()) return false;
+      if (s_[p_] == ',') {
+        ++p_;
+        continue;
+      }
+      if (s_[p_] == '}') {
+        ++p_;
+        return true;
+      }
+      return false;
+    }
+  }
+  const std::string& s_;
+  size_t p_ = 0;
+};
+
+// The text after "key": in a JSON string (up to the next ',' or newline).
+std::string JsonField(const std::string& json, const std::string& key) {
+  const std::string pat = "\"" + key + "\": ";
+  const size_t at = json.find(pat);
+  if (at == std::string::npos) return "<missing>";
+  const size_t from = at + pat.size();
+  const size_t to = json.find_first_of(",\n", from);
+  return json.substr(from, to - from);
+}
+
+// --- (1) straight walk -------------------------------------------------------------------
+
+TEST(Metrics, StraightWalkGaitSpeedDistance) {
+  const Metrics m = ComputeMetrics(MakeWalk(), WalkOptions());
+  EXPECT_DOUBLE_EQ(m.window_start_s, 1.0);
+  EXPECT_DOUBLE_EQ(m.window_end_s, 5.0);
+  EXPECT_EQ(m.num_cycles, 8);
+  ASSERT_TRUE(m.has_gait);
+
+  const std::array<double, 4> duty = {0.75, 0.75, 0.6, 0.6};
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(m.duty_factor[k], duty[k], 1e-12) << "limb " << k;
+
+  // Phase intervals: [0,.1) 4 feet, [.1,.25) 3, [.25,.5) 2, [.5,.6) 4, [.6,.75) 3, [.75,1) 2.
+  const std::array<double, 5> support = {0.0, 0.0, 0.5, 0.3, 0.2};
+  double sum = 0;
+  for (int n = 0; n <= 4; ++n) {
+    EXPECT_NEAR(m.support_fraction[n], support[n], 1e-12) << n << " feet down";
+    sum += m.support_fraction[n];
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+
+  const std::array<double, 4> stance = {0.375, 0.375, 0.3, 0.3};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(m.stance_s[k], stance[k], 1e-9) << "limb " << k;
+    EXPECT_NEAR(m.swing_s[k], kWalkT - stance[k], 1e-9) << "limb " << k;
+  }
+
+  EXPECT_NEAR(m.speed_m_s, kWalkV, 1e-9);
+  EXPECT_NEAR(m.speed_bl_s, kWalkV / 0.216, 1e-8);
+  EXPECT_NEAR(m.distance_m, kWalkV * 5.0, 1e-9);
+  EXPECT_NEAR(m.heading_change_deg, 0.0, 1e-6);
+  EXPECT_TRUE(m.forward);
+  EXPECT_TRUE(m.upright);
+  EXPECT_NEAR(m.muscle_work_J, kWalkWork, 1e-15);
+}
+
+TEST(Metrics, ThreeFeetAlwaysDownAndTrot) {
+  // Each foot up during its own quarter cycle -> exactly three feet down at every sample.
+  const FootPattern walk{500, {375, 375, 375, 375}, {0, 250, 125, 375}};
+  Metrics m = ComputeMetrics(MakeWalk(kWalkV, kWalkSamples, walk), WalkOptions());
+  EXPECT_NEAR(m.support_fraction[3], 1.0, 1e-12);
+  EXPECT_NEAR(m.support_fraction[0] + m.support_fraction[1] + m.support_fraction[2] +
+                  m.support_fraction[4],
+              0.0, 1e-12);
+  // Trot, duty 0.75: both pairs down half of the time, one pair the other half.
+  const FootPattern trot{500, {375, 375, 375, 375}, {0, 250, 250, 0}};
+  m = ComputeMetrics(MakeWalk(kWalkV, kWalkSamples, trot), WalkOptions());
+  EXPECT_NEAR(m.support_fraction[2], 0.5, 1e-12);
+  EXPECT_NEAR(m.support_fraction[4], 0.5, 1e-12);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(m.duty_factor[k], 0.75, 1e-12);
+}
+
+TEST(Metrics, FootAlwaysDownHasNoStanceDuration) {
+  const FootPattern feet{500, {500, 0, 250, 250}, {0, 0, 0, 250}};
+  const Metrics m = ComputeMetrics(MakeWalk(kWalkV, kWalkSamples, feet), WalkOptions());
+  EXPECT_DOUBLE_EQ(m.duty_factor[0], 1.0);
+  EXPECT_DOUBLE_EQ(m.duty_factor[1], 0.0);
+  EXPECT_TRUE(std::isnan(m.stance_s[0]));  // one run touching both window edges
+  EXPECT_TRUE(std::isnan(m.swing_s[0]));
+  EXPECT_TRUE(std::isnan(m.stance_s[1]));
+  EXPECT_TRUE(std::isnan(m.swing_s[1]));
+  EXPECT_NEAR(m.stance_s[2], 0.25, 1e-9);
+  EXPECT_NEAR(m.swing_s[3], 0.25, 1e-9);
+}
+
+TEST(Metrics, ForwardNeedsATenthBodyLengthPerSecond) {
+  EXPECT_FALSE(ComputeMetrics(MakeWalk(-kWalkV), WalkOptions()).forward);  // backwards
+  EXPECT_FALSE(ComputeMetrics(MakeWalk(0.02), WalkOptions()).forward);     // < 0.0216 m/s
+  EXPECT_TRUE(ComputeMetrics(MakeWalk(0.022), WalkOptions()).forward);     // > 0.0216 m/s
+  const Metrics back = ComputeMetrics(MakeWalk(-kWalkV), WalkOptions());
+  EXPECT_NEAR(back.speed_m_s, kWalkV, 1e-9);  // speed is unsigned
+  EXPECT_NEAR(std::abs(back.heading_change_deg), 180.0, 1e-6);
+}
+
+// --- (2) turning -------------------------------------------------------------------------
+
+TEST(Metrics, LeftTurnIsPositiveAndUnwrapped) {
+  // The chord of a cycle [a, b] points at omega (a + b) / 2; last cycle [4.5, 5].
+  const Metrics m = ComputeMetrics(MakeCircle(1.0), WalkOptions());
+  EXPECT_NEAR(m.heading_change_deg, 4.75 * kDeg, 1e-6);
+  EXPECT_GT(m.heading_change_deg, 180.0);  // 272 deg, not -88
+}
+
+TEST(Metrics, RightTurnIsNegative) {
+  const Metrics m = ComputeMetrics(MakeCircle(-1.0), WalkOptions());
+  EXPECT_NEAR(m.heading_change_deg, -4.75 * kDeg, 1e-6);
+  EXPECT_LT(m.heading_change_deg, -180.0);
+}
+
+TEST(Metrics, MoreThanOneTurnIsUnwrapped) {
+  const Metrics m = ComputeMetrics(MakeCircle(2.0), WalkOptions());
+  EXPECT_NEAR(m.heading_change_deg, 9.5 * kDeg, 1e-6);  // 544 deg
+  EXPECT_GT(m.heading_change_deg, 360.0);
+}
+
+TEST(Metrics, UnknownPeriodUsesOneSecondCycles) {
+  MetricsOptions o;  // cycle_period_s = 0
+  const Metrics m = ComputeMetrics(MakeCircle(1.0), o);
+  EXPECT_NEAR(m.heading_change_deg, 4.5 * kDeg, 1e-6);  // last cycle [4, 5]
+  EXPECT_DOUBLE_EQ(m.window_start_s, 2.0);  // max(1 s, 2 cycles of 1 s)
+  EXPECT_DOUBLE_EQ(m.window_end_s, 5.0);
+  EXPECT_EQ(m.num_cycles, 3);
+}
+
+// --- (3) stimulation end -----------------------------------------------------------------
+
+TEST(Metrics, StimulationEndSelectsTheEarlierCycle) {
+  MetricsOptions o = WalkOptions();
+  o.stimulation_end_s = 2.5;  // last cycle [2.0, 2.5] -> omega * 2.25
+  Metrics m = ComputeMetrics(MakeCircle(1.0), o);
+  EXPECT_NEAR(m.heading_change_deg, 2.25 * kDeg, 1e-6);
+  o.stimulation_end_s = 2.47;  // [1.97, 2.47] -> omega * 2.22
+  m = ComputeMetrics(MakeCircle(1.0), o);
+  EXPECT_NEAR(m.heading_change_deg, 2.22 * kDeg, 1e-6);
+  o.stimulation_end_s = 50;  // after the trial: the trial's last cycle
+  m = ComputeMetrics(MakeCircle(1.0), o);
+  EXPECT_NEAR(m.heading_change_deg, 4.75 * kDeg, 1e-6);
+  // The window and speed do not depend on the stimulation end.
+  EXPECT_DOUBLE_EQ(m.window_end_s, 5.0);
+}
+
+// --- (4) upright -------------------------------------------------------------------------
+
+TEST(Metrics, TiltedTrunkIsNotUpright) {
+  std::vector<Sample> s = MakeWalk();
+  s[3000].trunk_dorsal_z[3] = 0.70;  // 45.6 deg
+  EXPECT_FALSE(ComputeMetrics(s, WalkOptions()).upright);
+  s[3000].trunk_dorsal_z[3] = 0.7072;  // 44.99 deg
+  EXPECT_TRUE(ComputeMetrics(s, WalkOptions()).upright);
+}
+
+TEST(Metrics, BelowGroundIsNotUprightOnGroundOnly) {
+  std::vector<Sample> s = MakeWalk();
+  s[4000].lowest_body_z_m = -1e-4;
+  MetricsOptions o = WalkOptions();
+  EXPECT_FALSE(ComputeMetrics(s, o).upright);
+  o.on_ground = false;
+  EXPECT_TRUE(ComputeMetrics(s, o).upright);
+  s[4000].lowest_body_z_m = 0.0;  // exactly on the ground counts as upright
+  o.on_ground = true;
+  EXPECT_TRUE(ComputeMetrics(s, o).upright);
+}
+
+TEST(Metrics, UprightFromQuaternionsWhenNoDorsalZ) {
+  auto rot = [](double angle, int axis) {  // quaternion (w, x, y, z) of a rotation about x/y/z
+    std::array<double, 4> q{std::cos(angle / 2), 0, 0, 0};
+    q[static_cast<size_t>(1 + axis)] = std::sin(angle / 2);
+    return q;
+  };
+  std::vector<Sample> s = MakeWalk(kWalkV, 2001);
+  for (Sample& x : s) {
+    x.trunk_dorsal_z.clear();
+    x.segments.assign(15, salamander::SegmentPose{});
+    x.segments[3].quaternion = rot(kPi / 2, 2);  // yaw does not tilt the dorsal axis
+  }
+  EXPECT_TRUE(ComputeMetrics(s, WalkOptions()).upright);
+  s[1500].segments[4].quaternion = rot(40 * kPi / 180, 0);  // roll 40 deg
+  s[1600].segments[6].quaternion = rot(-40 * kPi / 180, 1);  // pitch 40 deg
+  EXPECT_TRUE(ComputeMetrics(s, WalkOptions()).upright);
+  s[1700].segments[2].quaternion = rot(60 * kPi / 180, 0);  // roll 60 deg
+  EXPECT_FALSE(ComputeMetrics(s, WalkOptions()).upright);
+  // Segments outside 2..6 are not trunk: tilting them does not matter.
+  s[1700].segments[2].quaternion = {1, 0, 0, 0};
+  s[1700].segments[0].quaternion = rot(kPi, 0);
+  s[1700].segments[7].quaternion = rot(kPi, 1);
+  EXPECT_TRUE(ComputeMetrics(s, WalkOptions()).upright);
+  // Neither dorsal z nor segments: no way to tell.
+  s[10].segments.clear();
+  EXPECT_THROW(ComputeMetrics(s, WalkOptions()), std::invalid_argument);
+}
+
+// --- (5) water ---------------------------------------------------------------------------
+
+TEST(Metrics, WaterHasNoGaitAndJsonNulls) {
+  MetricsOptions o = WalkOptions();
+  o.on_ground = false;
+  const Metrics m = ComputeMetrics(MakeWalk(), o);
+  EXPECT_FALSE(m.has_gait);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_TRUE(std::isnan(m.duty_factor[k]));
+    EXPECT_TRUE(std::isnan(m.stance_s[k]));
+    EXPECT_TRUE(std::isnan(m.swing_s[k]));
+  }
+  for (int n = 0; n <= 4; ++n) EXPECT_TRUE(std::isnan(m.support_fraction[n]));
+  EXPECT_NEAR(m.speed_m_s, kWalkV, 1e-9);  // kinematic metrics still defined
+  EXPECT_TRUE(m.forward);
+
+  const std::string json = MetricsToJson(m, 5.0, "ok", 1.5);
+  EXPECT_EQ(JsonField(json, "duty_factor"), "null");
+  EXPECT_EQ(JsonField(json, "support_fraction"), "null");
+  std::vector<std::string> keys;
+  EXPECT_TRUE(JsonChecker(json).Parse(keys)) << json;
+}
+
+// --- (6) cost of transport ---------------------------------------------------------------
+
+TEST(Metrics, CostOfTransport) {
+  const Metrics m = ComputeMetrics(MakeWalk(), WalkOptions());
+  const double expected = kWalkWork / (0.03814 * 9.81 * (kWalkV * 5.0));
+  EXPECT_NEAR(m.cost_of_transport, expected, 1e-9 * expected);
+  MetricsOptions o = WalkOptions();
+  o.total_mass_kg = 0.1;
+  o.gravity_m_s2 = 1.0;
+  EXPECT_NEAR(ComputeMetrics(MakeWalk(), o).cost_of_transport, kWalkWork / (0.1 * 0.25), 1e-9);
+}
+
+TEST(Metrics, CostOfTransportWithoutDistanceIsNaN) {
+  std::vector<Sample> s = MakeWalk(0.0);
+  for (Sample& x : s) x.com_m = {0.1, 0.2, 0.01};  // no sway either
+  const Metrics m = ComputeMetrics(s, WalkOptions());
+  EXPECT_DOUBLE_EQ(m.distance_m, 0.0);
+  EXPECT_TRUE(std::isnan(m.cost_of_transport));
+  EXPECT_TRUE(std::isnan(m.heading_change_deg));  // no direction of locomotion
+  EXPECT_DOUBLE_EQ(m.speed_m_s, 0.0);
+  EXPECT_FALSE(m.forward);
+  EXPECT_NEAR(m.muscle_work_J, kWalkWork, 1e-15);
+  EXPECT_EQ(JsonField(MetricsToJson(m, 5.0, "ok", 1.0), "cost_of_transport"), "null");
+}
+
+// --- (7) window rules and input errors ---------------------------------------------------
+
+TEST(Metrics, WindowRules) {
+  const std::vector<Sample> s = MakeCircle(0.5);  // 10 ms, 0..5 s
+  struct Case {
+    double period, start, end;
+    int cycles;
+  };
+  const Case cases[] = {
+      {0.5, 1.0, 5.0, 8},   // max(1, 2T) = 1
+      {0.3, 1.0, 4.9, 13},  // 4 / 0.3 = 13.3 cycles
+      {0.7, 1.4, 4.9, 5},   // 2T = 1.4; 3.6 / 0.7 = 5.1
+      {0.1, 1.0, 5.0, 40},  // 40 cycles up to floating-point rounding (1e-9 tolerance)
+      {0.0, 2.0, 5.0, 3},   // unknown period: 1 s cycles, start max(1, 2 * 1)
+      {-1.0, 2.0, 5.0, 3},
+      {2.0, 4.0, 5.0, 0},   // no full cycle after 2T: [2T, t_last]
+      {3.0, 0.0, 5.0, 0},   // 2T after the end: the whole trial
+  };
+  for (const Case& c : cases) {
+    MetricsOptions o;
+    o.cycle_period_s = c.period;
+    const Metrics m = ComputeMetrics(s, o);
+    EXPECT_NEAR(m.window_start_s, c.start, 1e-12) << "T = " << c.period;
+    EXPECT_NEAR(m.window_end_s, c.end, 1e-12) << "T = " << c.period;
+    EXPECT_EQ(m.num_cycles, c.cycles) << "T = " << c.period;
+  }
+}
+
+TEST(Metrics, ShortTrialFallsBack) {
+  // 1.2 s: window [1, 1.2], no full cycle.
+  Metrics m = ComputeMetrics(MakeWalk(kWalkV, 1201), WalkOptions());
+  EXPECT_DOUBLE_EQ(m.window_start_s, 1.0);
+  EXPECT_DOUBLE_EQ(m.window_end_s, 1.2);
+  EXPECT_EQ(m.num_cycles, 0);
+  EXPECT_NEAR(m.speed_m_s, std::hypot(kWalkV * 0.2, 0.003 * std::sin(2 * kPi * 1.2 / kWalkT)) / 0.2,
+              1e-9);
+  // Samples 1000..1199: lf is down for phase [0, 375) of 500, i.e. 200 of 200 samples.
+  EXPECT_NEAR(m.duty_factor[0], 1.0, 1e-12);
+  // 0.8 s: the whole trial.
+  m = ComputeMetrics(MakeWalk(kWalkV, 801), WalkOptions());
+  EXPECT_DOUBLE_EQ(m.window_start_s, 0.0);
+  EXPECT_DOUBLE_EQ(m.window_end_s, 0.8);
+  EXPECT_EQ(m.num_cycles, 0);
+  EXPECT_NEAR(m.distance_m, std::hypot(0.04, 0.003 * std::sin(2 * kPi * 0.8 / kWalkT)), 1e-9);
+  EXPECT_NEAR(m.duty_factor[0], (375.0 + 300.0) / 800.0, 1e-12);  // samples 0..799
+  EXPECT_TRUE(std::isfinite(m.heading_change_deg));
+  // One sample: defined but empty.
+  m = ComputeMetrics(MakeWalk(kWalkV, 1), WalkOptions());
+  EXPECT_DOUBLE_EQ(m.distance_m, 0.0);
+  EXPECT_TRUE(std::isnan(m.speed_m_s));
+  EXPECT_TRUE(std::isnan(m.duty_factor[0]));
+  EXPECT_TRUE(std::isnan(m.heading_change_deg));
+}
+
+TEST(Metrics, EmptyInputThrows) {
+  try {
+    ComputeMetrics({}, MetricsOptions{});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Metrics, NonIncreasingTimesThrow) {
+  std::vector<Sample> s = MakeWalk(kWalkV, 100);
+  s[50].time_s = s[49].time_s;
+  try {
+    ComputeMetrics(s, WalkOptions());
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("increasing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sample 50"), std::string::npos) << e.what();
+  }
+  s[50].time_s = 0.01;
+  EXPECT_THROW(ComputeMetrics(s, WalkOptions()), std::invalid_argument);
+  s[50].time_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ComputeMetrics(s, WalkOptions()), std::invalid_argument);
+}
+
+TEST(Metrics, BadOptionsThrow) {
+  const std::vector<Sample> s = MakeWalk(kWalkV, 100);
+  MetricsOptions o;
+  o.body_length_m = 0;
+  EXPECT_THROW(ComputeMetrics(s, o), std::invalid_argument);
+  o = MetricsOptions{};
+  o.total_mass_kg = -1;
+  EXPECT_THROW(ComputeMetrics(s, o), std::invalid_argument);
+  o = MetricsOptions{};
+  o.cycle_period_s = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ComputeMetrics(s, o), std::invalid_argument);
+}
+
+// --- (8) JSON ----------------------------------------------------------------------------
+
+TEST(Metrics, JsonHasTheStableKeysAndIsValid) {
+  const Metrics m = ComputeMetrics(MakeWalk(), WalkOptions());
+  const std::string json = MetricsToJson(m, 5.0, "ok", 2.25);
+  std::vector<std::string> keys;
+  ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
+  const std::vector<std::string> expected = {
+      "status",           "sim_time_s",     "distance_m",       "speed_m_s",
+      "speed_bl_s",       "heading_change_deg", "duty_factor",  "support_fraction",
+      "upright",          "forward",        "cost_of_transport", "muscle_work_J",
+      "real_time_factor", "window_start_s", "window_end_s"};
+  EXPECT_EQ(keys, expected);
+  EXPECT_EQ(JsonField(json, "status"), "\"ok\"");
+  EXPECT_EQ(JsonField(json, "upright"), "true");
+  EXPECT_EQ(JsonField(json, "forward"), "true");
+  EXPECT_EQ(JsonField(json, "sim_time_s"), "5");
+  EXPECT_EQ(JsonField(json, "real_time_factor"), "2.25");
+  EXPECT_EQ(JsonField(json, "duty_factor"), "{\"lf\": 0.75");
+  EXPECT_NE(json.find("\"rh\": 0.59999999999999998}"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"support_fraction\": {\"0\": 0, \"1\": 0, \"2\": 0.5, \"3\": "),
+            std::string::npos)
+      << json;
+  // %.17g round-trips: the numbers read back are bit-identical.
+  EXPECT_EQ(std::strtod(JsonField(json, "speed_m_s").c_str(), nullptr), m.speed_m_s);
+  EXPECT_EQ(std::strtod(JsonField(json, "cost_of_transport").c_str(), nullptr),
+            m.cost_of_transport);
+  EXPECT_EQ(std::strtod(JsonField(json, "heading_change_deg").c_str(), nullptr),
+            m.heading_change_deg);
+  EXPECT_EQ(json.front(), '{');
+  EXPECT_EQ(json.back(), '}');
+}
+
+TEST(Metrics, JsonWritesNonFiniteAsNullAndEscapes) {
+  Metrics m;  // defaults: NaN speed, heading, gait arrays; has_gait false
+  m.has_gait = true;
+  m.distance_m = std::numeric_limits<double>::infinity();
+  m.muscle_work_J = -std::numeric_limits<double>::infinity();
+  const std::string json = MetricsToJson(m, std::numeric_limits<double>::quiet_NaN(),
+                                         "failed: \"nan\"\\ at\n\tstep\x01", 1.0);
+  std::vector<std::string> keys;
+  ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
+  EXPECT_EQ(keys.size(), 15u);
+  for (const char* k : {"sim_time_s", "distance_m", "speed_m_s", "speed_bl_s",
+                        "heading_change_deg", "cost_of_transport", "muscle_work_J"}) {
+    EXPECT_EQ(JsonField(json, k), "null") << k;
+  }
+  EXPECT_EQ(JsonField(json, "duty_factor"), "{\"lf\": null");
+  EXPECT_EQ(JsonField(json, "status"), "\"failed: \\\"nan\\\"\\\\ at\\n\\tstep\\u0001\"");
+  EXPECT_EQ(json.find("inf"), std::string::npos) << json;
+  EXPECT_EQ(json.find(": nan"), std::string::npos) << json;
+}
+
+TEST(Metrics, IdenticalInputGivesIdenticalJson) {
+  const std::string a = MetricsToJson(ComputeMetrics(MakeCircle(1.3), WalkOptions()), 5.0, "ok", 1.7);
+  const std::string b = MetricsToJson(ComputeMetrics(MakeCircle(1.3), WalkOptions()), 5.0, "ok", 1.7);
+  EXPECT_EQ(a, b);
+  const std::string c = MetricsToJson(ComputeMetrics(MakeWalk(), WalkOptions()), 5.0, "ok", 1.7);
+  const std::string d = MetricsToJson(ComputeMetrics(MakeWalk(), WalkOptions()), 5.0, "ok", 1.7);
+  EXPECT_EQ(c, d);
+  EXPECT_NE(a, c);
+}
+
+TEST(Metrics, TenThousandSamplesAreFast) {
+  // 10^4 samples at 1 ms: a 10 s trial (sanity: finishes and is consistent).
+  const std::vector<Sample> s = MakeWalk(kWalkV, 10001);
+  const Metrics m = ComputeMetrics(s, WalkOptions());
+  EXPECT_EQ(m.num_cycles, 18);
+  EXPECT_NEAR(m.duty_factor[2], 0.6, 1e-12);
+}
+
+}  // namespace

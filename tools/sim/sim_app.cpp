@@ -1,0 +1,323 @@
+#include "sim_app.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "salamander/config.hpp"
+#include "salamander/metrics.hpp"
+#include "salamander/model.hpp"
+#include "salamander/plugin_loader.hpp"
+#include "salamander/telemetry.hpp"
+#include "salamander/trial.hpp"
+
+namespace salamander::tools {
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void OnSignal(int sig) {
+  if (g_stop) _exit(128 + sig);  // a second signal: leave at once (the log stays readable)
+  g_stop = 1;
+  g_signal = sig;
+}
+
+const char* kHelp = R"(usage: salamander-sim --config FILE|NAME [options]
+
+Runs one trial of the salamander model and prints a summary.
+
+  --config FILE|NAME     trial file, or a name found in the config dirs (e.g. walking)
+  --model FILE|NAME      model file (default: model/salamander.yaml)
+  --controller NAME|PATH controller plugin; replaces the config's controller section
+                         (its parameters take their defaults unless --set gives them)
+  --set KEY=VALUE        override a key of the trial file by its dotted path, e.g.
+                         --set controller.prescribed.frequency_Hz=1.5 (repeatable)
+  --duration S           simulated seconds (overrides trial.duration_s)
+  --seed N               seed (overrides trial.seed)
+  --summary-json FILE    write the summary as JSON (stable keys)
+  --lcm-url URL          publish telemetry to an LCM URL (udpm://, file://...?mode=w, memq://)
+  --log FILE             write an LCM log directly (event time = simulated microseconds)
+  --realtime R           pace the trial at R x wall time (for live viewing)
+  --snapshot-at T        at simulated time T write a snapshot to --snapshot FILE
+  --snapshot FILE
+  --resume FILE          continue a trial from a snapshot (same config and options)
+  --print-config         print the resolved config (trial, plugin parameters, model) and exit
+  --list-plugins         list the controller plugins found, with the search path
+  --quiet                no progress bar and no summary table
+  --help, --version
+
+Plugins given by name are searched in SALAMANDER_PLUGIN_PATH, then the build tree (when
+running from it), then <prefix>/lib/salamander/plugins. Configs given by name are searched in
+SALAMANDER_CONFIG_PATH, then the source tree (from a build tree), then
+<prefix>/share/salamander/config.
+
+Snapshots: a resumed trial continues bit-identically for the fixed-order integrator state it
+saves (time, q, u, held activations, controller state, recorded samples, the integrator's
+predicted step); adaptive integrators restart their step-size history at the resume point, so
+for them the continuation agrees to the integrator's accuracy, not to the bit (see
+docs/decisions.md).
+
+Exit codes: 0 ok; 1 bad input (config, flags, plugin); 2 the trial diverged or the controller
+failed; 130/143 interrupted by SIGINT/SIGTERM.
+)";
+
+struct Args {
+  std::string config, model = "model/salamander", controller, summary_json, lcm_url, log,
+                      snapshot, resume;
+  std::vector<std::string> sets;
+  double duration = -1, realtime = 0, snapshot_at = -1;
+  int64_t seed = -1;
+  bool print_config = false, list_plugins = false, quiet = false;
+};
+
+[[noreturn]] void Usage(const std::string& msg) {
+  throw std::invalid_argument(msg + " (see salamander-sim --help)");
+}
+
+double ParseNumber(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !std::isfinite(d)) Usage(flag + ": expected a number, found '" + v + "'");
+  return d;
+}
+
+Args Parse(int argc, char** argv, bool* done) {
+  Args a;
+  *done = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string f = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) Usage(f + " needs a value");
+      return argv[++i];
+    };
+    if (f == "--help" || f == "-h") {
+      std::cout << kHelp;
+      *done = true;
+      return a;
+    } else if (f == "--version") {
+      std::cout << "salamander-sim " << LibraryVersion() << "\n";
+      *done = true;
+      return a;
+    } else if (f == "--config") a.config = value();
+    else if (f == "--model") a.model = value();
+    else if (f == "--controller") a.controller = value();
+    else if (f == "--set") a.sets.push_back(value());
+    else if (f == "--duration") {
+      a.duration = ParseNumber(f, value());
+      if (!(a.duration > 0)) Usage("--duration: expected a positive number of seconds");
+    } else if (f == "--seed") {
+      std::string v = value();
+      char* end = nullptr;
+      long long s = std::strtoll(v.c_str(), &end, 10);
+      if (v.empty() || *end || s < 0) Usage("--seed: expected a non-negative integer, found '" + v + "'");
+      a.seed = s;
+    } else if (f == "--summary-json") a.summary_json = value();
+    else if (f == "--lcm-url") a.lcm_url = value();
+    else if (f == "--log") a.log = value();
+    else if (f == "--realtime") {
+      a.realtime = ParseNumber(f, value());
+      if (!(a.realtime > 0)) Usage("--realtime: expected a positive factor");
+    } else if (f == "--snapshot-at") a.snapshot_at = ParseNumber(f, value());
+    else if (f == "--snapshot") a.snapshot = value();
+    else if (f == "--resume") a.resume = value();
+    else if (f == "--print-config") a.print_config = true;
+    else if (f == "--list-plugins") a.list_plugins = true;
+    else if (f == "--quiet") a.quiet = true;
+    else Usage("unknown option '" + f + "'");
+  }
+  if (a.snapshot_at >= 0 && a.snapshot.empty()) Usage("--snapshot-at needs --snapshot FILE");
+  if (!a.snapshot.empty() && a.snapshot_at < 0) Usage("--snapshot needs --snapshot-at T");
+  return a;
+}
+
+// Streams samples to LCM and/or a log file.
+class TelemetryObserver : public TrialObserver {
+ public:
+  explicit TelemetryObserver(TelemetryWriter* w) : w_(w) {}
+  void OnSample(const Sample& s, const std::vector<std::pair<std::string, double>>& tel) override {
+    names_.clear();
+    values_.clear();
+    for (const auto& kv : tel) {
+      names_.push_back(kv.first);
+      values_.push_back(kv.second);
+    }
+    w_->WriteSample(s, names_, values_);
+  }
+  void OnEnd(const Sample& last, const std::string& status, const std::string& diag) override {
+    w_->WriteEnd(last.utime, last.time_s, status, diag);
+    w_->Close();
+  }
+
+ private:
+  TelemetryWriter* w_;
+  std::vector<std::string> names_;
+  std::vector<double> values_;
+};
+
+void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
+  std::printf("status: %s%s%s\n", r.status.c_str(), r.diagnosis.empty() ? "" : " — ", r.diagnosis.c_str());
+  std::printf("simulated %.3f s in %.3f s wall: real-time factor %.2f (%lld integrator steps)\n",
+              r.sim_time_s, r.wall_s, r.real_time_factor, static_cast<long long>(r.integrator_steps));
+  if (!r.has_metrics) return;
+  std::printf("distance %.4f m; speed %.4f m/s = %.3f body lengths/s (window %.2f-%.2f s, %d cycles)\n",
+              m.distance_m, m.speed_m_s, m.speed_bl_s, m.window_start_s, m.window_end_s, m.num_cycles);
+  std::printf("heading change %.1f deg; upright %s; forward %s\n", m.heading_change_deg,
+              m.upright ? "yes" : "no", m.forward ? "yes" : "no");
+  if (on_ground && m.has_gait) {
+    std::printf("duty factor   lf %.3f  rf %.3f  lh %.3f  rh %.3f\n", m.duty_factor[0], m.duty_factor[1],
+                m.duty_factor[2], m.duty_factor[3]);
+    std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
+                m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
+  }
+  std::printf("muscle work %.4g J; cost of transport %.4g\n", m.muscle_work_J, m.cost_of_transport);
+}
+
+int Run(int argc, char** argv) {
+  bool done = false;
+  Args a = Parse(argc, argv, &done);
+  if (done) return 0;
+  if (a.list_plugins) {
+    std::cout << "search path:\n";
+    for (const auto& d : PluginSearchPath()) std::cout << "  " << d << "\n";
+    std::cout << "plugins:\n";
+    for (const auto& n : KnownPlugins()) std::cout << "  " << n << "  (" << ResolvePlugin(n) << ")\n";
+    return 0;
+  }
+  if (a.config.empty()) Usage("--config is required");
+  const std::string config_path = FindConfigFile(a.config);
+  // --controller replaces the controller section: the plugin given, parameters at defaults
+  // unless --set gives them.
+  ConfigNode root = ConfigNode::LoadFile(config_path);
+  if (!a.controller.empty()) root.Set("controller", "{plugin: '" + a.controller + "'}", "--controller");
+  TrialConfig cfg = LoadTrialConfigNode(root, a.sets);
+  if (a.duration > 0) {
+    cfg.duration_s = a.duration;
+    cfg.root["trial"].Set("duration_s", std::to_string(a.duration), "--duration");
+  }
+  if (a.seed >= 0) {
+    cfg.sim.seed = static_cast<uint64_t>(a.seed);
+    cfg.root["trial"].Set("seed", std::to_string(a.seed), "--seed");
+  }
+  const std::string model_path = FindConfigFile(a.model);
+  const ModelParams model = LoadModelFile(model_path);
+  const std::string plugin_path = ResolvePlugin(cfg.controller);
+
+  ControllerSetup setup;
+  setup.muscle_names = MuscleNames();
+  setup.joint_names = JointNames();
+  setup.control_step_s = cfg.sim.control_step_s;
+  setup.seed = cfg.sim.seed;
+  PluginController controller(plugin_path, cfg.has_controller_section ? &cfg.controller_section : nullptr,
+                              setup);
+
+  const std::string resolved = cfg.root.Dump();
+  if (a.print_config) {
+    std::cout << "# trial: " << config_path << "\n" << resolved;
+    std::cout << "# controller '" << controller.name() << "' from " << plugin_path
+              << ", parameters with defaults:\n";
+    std::istringstream ps(controller.ResolvedParamsYaml());
+    for (std::string line; std::getline(ps, line);) std::cout << "#   " << line << "\n";
+    std::cout << "# model: " << model_path << "\n";
+    std::ifstream mf(model_path);
+    for (std::string line; std::getline(mf, line);) std::cout << "#   " << line << "\n";
+    return 0;
+  }
+  if (!a.quiet) std::fprintf(stderr, "controller: %s (%s)\n", controller.name().c_str(), plugin_path.c_str());
+
+  std::unique_ptr<TelemetryWriter> writer;
+  std::unique_ptr<TelemetryObserver> tel_obs;
+  if (!a.lcm_url.empty() || !a.log.empty()) {
+    writer = std::make_unique<TelemetryWriter>(a.lcm_url, a.log, cfg.channel_prefix);
+    tel_obs = std::make_unique<TelemetryObserver>(writer.get());
+    TrialRecord rec;
+    rec.config_text = resolved;
+    rec.config_hash = HashText(resolved);
+    rec.controller_name = controller.name();
+    rec.controller_path = plugin_path;
+    rec.controller_version = controller.version();
+    rec.library_version = LibraryVersion();
+    std::ostringstream ms;
+    ms << "model " << model_path << ": 15 segments, 27 joints, 52 muscles, total mass "
+       << model.total_mass_kg() << " kg";
+    rec.model_summary = ms.str();
+    rec.seed = static_cast<int64_t>(cfg.sim.seed);
+    rec.foot_down_threshold_N = model.foot_down_threshold_bw * model.total_mass_kg() * 9.81;
+    rec.control_step_s = cfg.sim.control_step_s;
+    rec.telemetry_period_s = cfg.telemetry_period_s;
+    rec.segment_names = SegmentNames();
+    rec.joint_names = JointNames();
+    rec.muscle_names = MuscleNames();
+    writer->WriteRecord(rec, 0);
+  }
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  TrialOptions opt;
+  if (tel_obs) opt.observers.push_back(tel_obs.get());
+  opt.stop_flag = &g_stop;
+  opt.realtime_factor = a.realtime;
+  opt.snapshot_at_s = a.snapshot_at;
+  opt.snapshot_path = a.snapshot;
+  opt.resume_path = a.resume;
+  const bool tty = !a.quiet && isatty(STDERR_FILENO);
+  if (tty)
+    opt.progress = [](double t, double T) {
+      const int w = 40, n = static_cast<int>(w * t / T);
+      std::fprintf(stderr, "\r[%.*s%*s] %5.1f%%  t=%.2f s", n, "========================================",
+                   w - n, "", 100 * t / T, t);
+      std::fflush(stderr);
+    };
+  TrialResult r = RunTrial(cfg, model, controller, opt);
+  if (tty) std::fprintf(stderr, "\n");
+  if (!a.quiet) {
+    std::printf("trial: %s (controller %s, seed %llu)\n%s", config_path.c_str(), controller.name().c_str(),
+                static_cast<unsigned long long>(cfg.sim.seed), r.sim_description.c_str());
+    PrintSummary(r, r.metrics, cfg.sim.environment == Environment::kGround);
+  } else if (r.status != "ok") {
+    std::fprintf(stderr, "salamander-sim: %s: %s\n", r.status.c_str(), r.diagnosis.c_str());
+  }
+  if (!a.summary_json.empty()) {
+    Metrics m = r.metrics;
+    if (!r.has_metrics) m = Metrics{};
+    std::ofstream out(a.summary_json);
+    out << MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor) << "\n";
+    if (!out) throw std::runtime_error("cannot write --summary-json '" + a.summary_json + "'");
+  }
+  if (r.status == "interrupted") return 128 + static_cast<int>(g_signal ? g_signal : SIGINT);
+  if (r.status != "ok") {
+    if (a.quiet) return 2;
+    std::fprintf(stderr, "salamander-sim: trial stopped: %s\n", r.diagnosis.c_str());
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int RunSimApp(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "salamander-sim: config error: %s\n", e.what());
+  } catch (const PluginError& e) {
+    std::fprintf(stderr, "salamander-sim: %s\n", e.what());
+  } catch (const TelemetryError& e) {
+    std::fprintf(stderr, "salamander-sim: telemetry: %s\n", e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "salamander-sim: %s\n", e.what());
+  }
+  return 1;
+}
+
+}  // namespace salamander::tools
