@@ -17,6 +17,22 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(SALAMANDER_BUILD_TESTS "Build the test suite" ON)
 option(SALAMANDER_BUILD_EXAMPLES "Build the examples" ON)
+option(SALAMANDER_FUZZ "Build only the config fuzzers (clang, libFuzzer)" OFF)
+
+option(SALAMANDER_SANITIZE "Build everything with AddressSanitizer and UBSan (gcc)" OFF)
+if(SALAMANDER_SANITIZE)
+  # vptr is off: GCC 12's vptr check misfires inside LCM 1.3.1's subscription callback.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
+if(SALAMANDER_FUZZ)
+  find_package(yaml-cpp REQUIRED)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # Install locations (DESIGN 10b).
 set(SALAMANDER_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/salamander/plugins)
@@ -28,6 +44,7 @@ file(MAKE_DIRECTORY ${SALAMANDER_BUILD_PLUGIN_DIR})
 
 include(SalamanderDeps)
 include(SalamanderWarnings)
+include(SalamanderPlugin)
 
 add_subdirectory(lcmtypes)
 add_subdirectory(libsalamander)
@@ -56,6 +73,7 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/salamanderConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/salamanderConfigVersion.cmake
   cmake/SalamanderPlugin.cmake
+  cmake/salamander_plugin.map
   DESTINATION ${SALAMANDER_CMAKE_INSTALL_DIR})
 install(EXPORT salamanderTargets NAMESPACE salamander::
   DESTINATION ${SALAMANDER_CMAKE_INSTALL_DIR})

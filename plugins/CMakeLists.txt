@@ -1,4 +1,3 @@
-include(${PROJECT_SOURCE_DIR}/cmake/SalamanderPlugin.cmake)
 # Every in-tree plugin (the main job builds this with salamander-sim).
 add_custom_target(salamander_plugins)
 file(GLOB _plugin_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

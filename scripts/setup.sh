@@ -7,7 +7,7 @@ PKGS=(
   build-essential cmake ninja-build pkg-config
   libsimbody-dev libsundials-dev libeigen3-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev
-  liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk-headless
+  liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk-headless default-jre
   python3 python3-numpy python3-matplotlib python3-venv
   xvfb xauth iproute2 util-linux procps
   clang-14 libclang-rt-14-dev

@@ -139,6 +139,8 @@ TEST(CpgParams, DeclarationsAreConsistentWithTheDefaults) {
   EXPECT_EQ(o.output.extensor_tonic, def.output.extensor_tonic);
   EXPECT_EQ(o.output.flexor_tonic, def.output.flexor_tonic);
   EXPECT_EQ(o.output.fold_retractor, def.output.fold_retractor);
+  EXPECT_EQ(o.output.abductor_tonic, def.output.abductor_tonic);
+  EXPECT_EQ(o.output.adductor_tonic, def.output.adductor_tonic);
 
   ParamValues bad;
   bad.Set("integrator", "rk4");
@@ -201,7 +203,8 @@ TEST(CpgController, ActivationsStayInUnitIntervalOverDrive0To6) {
     for (double d = 0.0; d <= 6.0 + 1e-9; d += 0.25) {
       ParamValues p;
       p.Set("drive_left", d).Set("drive_right", std::min(6.0, d + 0.5)).Set("gain_axial", gain)
-          .Set("gain_limb", gain).Set("fold_retractor", 1.0);
+          .Set("gain_limb", gain).Set("fold_retractor", 1.0)
+          .Set("adductor_tonic", gain > 0.5 ? 1.0 : 0.3);
       auto c = Make(p, static_cast<std::uint64_t>(d * 4) + 1);
       Steps(*c, 0, 3000, [&](double, const std::vector<double>& e) {
         for (double v : e) {
@@ -269,8 +272,8 @@ TEST(CpgController, LimbMuscleMapping) {
   const double r = y[kNumOscillators + i], th = y[i];
   EXPECT_NEAR(e[Index("lf_protractor")], 0.4 * r * (1 + std::cos(th)), 1e-12);
   EXPECT_NEAR(e[Index("lf_retractor")], 0.4 * r * (1 - std::cos(th)), 1e-12);
-  EXPECT_NEAR(e[Index("lf_abductor")], 0.4 * r * (1 + std::cos(th + lead)), 1e-12);
-  EXPECT_NEAR(e[Index("lf_adductor")], 0.4 * r * (1 - std::cos(th + lead)), 1e-12);
+  EXPECT_NEAR(e[Index("lf_abductor")], 0.2 + 0.4 * r * (1 + std::cos(th + lead)), 1e-12);
+  EXPECT_NEAR(e[Index("lf_adductor")], 0.3 + 0.4 * r * (1 - std::cos(th + lead)), 1e-12);
   EXPECT_EQ(e[Index("lf_extensor")], 0.3);
   EXPECT_EQ(e[Index("lf_flexor")], 0.3);
   EXPECT_NEAR(e[Index("trunk2_left")], 0.08 * y[kNumOscillators + 3] * (1 + std::cos(y[3])), 1e-12);
@@ -285,7 +288,9 @@ TEST(CpgController, LimbMuscleMapping) {
     const std::string L = l;
     EXPECT_EQ(last[Index(L + "_retractor")], 0.6);
     EXPECT_EQ(last[Index(L + "_protractor")], 0.0);
-    EXPECT_EQ(last[Index(L + "_abductor")], 0.0);
+    EXPECT_EQ(last[Index(L + "_abductor")], 0.2);  // tonic only
+    EXPECT_EQ(last[Index(L + "_adductor")], 0.3);
+    EXPECT_EQ(last[Index(L + "_extensor")], 0.3);
   }
   // Off: every activation zero.
   ParamValues off;

@@ -173,8 +173,8 @@ TEST(CpgNetwork, FrequencyAndAmplitudeFollowTheDrive) {
   for (double d : {1.0, 1.5, 2.0, 2.5, 3.0}) {  // stepping: everything at the limb frequency
     const double nu = o.limb.Nu(d);
     const Rhythm m = Measure(d, 5.0, std::max(20.0, 4.0 / nu));
-    std::printf("  d=%.2f stepping: nu_limb %.4f Hz  body %.5f  limbs %.5f  | amp body %.5f (R %.5f)  limb %.5f (R %.5f)\n",
-                d, nu, m.body_f, m.limb_f, m.body_amp, o.body.R(d), m.limb_amp, o.limb.R(d));
+    std::printf("  d=%.2f stepping: nu_limb %.4f Hz  body %.6f  limbs %.6f (rel err %.2g, %.2g) | amp body %.5f (R %.5f)  limb %.5f (R %.5f)\n",
+                d, nu, m.body_f, m.limb_f, m.body_f / nu - 1, m.limb_f / nu - 1, m.body_amp, o.body.R(d), m.limb_amp, o.limb.R(d));
     EXPECT_NEAR(m.limb_f, nu, 0.01 * nu) << "d=" << d;
     EXPECT_NEAR(m.body_f, nu, 0.01 * nu) << "d=" << d;  // body entrained by the limbs
     EXPECT_NEAR(m.body_amp, o.body.R(d), 0.01 * o.body.R(d)) << "d=" << d;
@@ -185,8 +185,8 @@ TEST(CpgNetwork, FrequencyAndAmplitudeFollowTheDrive) {
   for (double d : {3.01, 3.5, 4.0, 4.5, 5.0}) {  // swimming: body frequency, limbs off
     const double nu = o.body.Nu(d);
     const Rhythm m = Measure(d, 5.0, 20.0);
-    std::printf("  d=%.2f swimming: nu_body %.4f Hz  body %.5f  | amp body %.5f (R %.5f)  limb %.3g\n", d,
-                nu, m.body_f, m.body_amp, o.body.R(d), m.limb_amp);
+    std::printf("  d=%.2f swimming: nu_body %.4f Hz  body %.6f (rel err %.2g) | amp body %.5f (R %.5f)  limb %.3g\n", d,
+                nu, m.body_f, m.body_f / nu - 1, m.body_amp, o.body.R(d), m.limb_amp);
     EXPECT_NEAR(m.body_f, nu, 0.01 * nu) << "d=" << d;
     EXPECT_NEAR(m.body_amp, o.body.R(d), 0.01 * o.body.R(d)) << "d=" << d;
     EXPECT_EQ(m.limb_amp, 0.0) << "d=" << d;

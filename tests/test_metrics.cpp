@@ -548,6 +548,7 @@ TEST(Metrics, JsonHasTheStableKeysAndIsValid) {
   const std::vector<std::string> expected = {
       "status",           "sim_time_s",     "distance_m",       "speed_m_s",
       "speed_bl_s",       "heading_change_deg", "duty_factor",  "support_fraction",
+      "stance_s",         "swing_s",
       "upright",          "forward",        "cost_of_transport", "muscle_work_J",
       "real_time_factor", "window_start_s", "window_end_s"};
   EXPECT_EQ(keys, expected);
@@ -580,7 +581,7 @@ TEST(Metrics, JsonWritesNonFiniteAsNullAndEscapes) {
                                          "failed: \"nan\"\\ at\n\tstep\x01", 1.0);
   std::vector<std::string> keys;
   ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
-  EXPECT_EQ(keys.size(), 15u);
+  EXPECT_EQ(keys.size(), 17u);
   for (const char* k : {"sim_time_s", "distance_m", "speed_m_s", "speed_bl_s",
                         "heading_change_deg", "cost_of_transport", "muscle_work_J"}) {
     EXPECT_EQ(JsonField(json, k), "null") << k;

@@ -110,7 +110,7 @@ TEST(ModelConfig, RealModelLoads) {
   EXPECT_DOUBLE_EQ(p.fore.thigh.diameter_m, 3.5e-3);
   EXPECT_NEAR(p.knee_max_rad, 125.0 * M_PI / 180, 1e-15);
   EXPECT_NEAR(p.protraction_range_rad, 55.0 * M_PI / 180, 1e-15);
-  EXPECT_DOUBLE_EQ(p.stop_stiffness, 2.0);
+  EXPECT_DOUBLE_EQ(p.stop_stiffness, 3.0);
   EXPECT_DOUBLE_EQ(p.stop_damping, 20e-6);
   EXPECT_DOUBLE_EQ(p.transition_velocity, 0.01);
   EXPECT_DOUBLE_EQ(p.drag_across, 1.0);
@@ -190,7 +190,7 @@ TEST_F(BadModel, AnchorAndAlias) {
 TEST_F(BadModel, NonFinite) {
   const std::string v = ReplaceOnce(text_, "gamma_Nmm: 4.4,", "gamma_Nmm: .nan,");
   ExpectRejected("nan", v, LineOf(v, ".nan"), {"key 'muscles.trunk.gamma_Nmm'", "non-finite", ".nan"});
-  const std::string w = ReplaceOnce(text_, "stiffness_Nmm_rad: 2000.0", "stiffness_Nmm_rad: .inf");
+  const std::string w = ReplaceOnce(text_, "stiffness_Nmm_rad: 3000.0", "stiffness_Nmm_rad: .inf");
   ExpectRejected("inf", w, LineOf(w, ".inf"), {"key 'joint_stops.stiffness_Nmm_rad'", "non-finite"});
 }
 

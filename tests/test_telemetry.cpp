@@ -18,7 +18,11 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "salamander/body_state_t.hpp"
+#include "salamander/controller_state_t.hpp"
 #include "salamander/foot_contact_t.hpp"
+#include "salamander/muscle_activation_t.hpp"
+#include "salamander/trial_end_t.hpp"
+#include "salamander/trial_record_t.hpp"
 #include "salamander/telemetry.hpp"
 
 namespace fs = std::filesystem;
@@ -269,15 +273,23 @@ TEST(Telemetry, IdenticalWritesGiveBitIdenticalFiles) {
   EXPECT_EQ(bodies, kSamples);
 }
 
+// Note for sanitizer builds: GCC 12's -fsanitize=vptr reports a bad dynamic type, then faults,
+// in the pointer-to-member call of LCM 1.3.1's subscription callbacks (lcm-cpp-impl.hpp), also
+// without any salamander code; use -fno-sanitize=vptr. ASan and valgrind are clean.
 struct MemqHandler {
   std::map<std::string, int> received;
   std::vector<salamander::body_state_t> bodies;
   std::vector<salamander::foot_contact_t> feet;
-  void Raw(const lcm::ReceiveBuffer*, const std::string& channel) { ++received[channel]; }
-  void Body(const lcm::ReceiveBuffer*, const std::string&, const salamander::body_state_t* m) {
+  template <class Msg>
+  void Count(const lcm::ReceiveBuffer*, const std::string& channel, const Msg*) {
+    ++received[channel];
+  }
+  void Body(const lcm::ReceiveBuffer*, const std::string& channel, const salamander::body_state_t* m) {
+    ++received[channel];
     bodies.push_back(*m);
   }
-  void Foot(const lcm::ReceiveBuffer*, const std::string&, const salamander::foot_contact_t* m) {
+  void Foot(const lcm::ReceiveBuffer*, const std::string& channel, const salamander::foot_contact_t* m) {
+    ++received[channel];
     feet.push_back(*m);
   }
 };
@@ -290,9 +302,14 @@ TEST(Telemetry, MemqPublishSubscribeRoundTrip) {
   auto& bodies = handler.bodies;
   auto& feet = handler.feet;
   lcm::LCM& lc = *w.lcm_instance();
-  lc.subscribe("SAL_.*", &MemqHandler::Raw, &handler);
+  lc.subscribe("SAL_TRIAL_RECORD", &MemqHandler::Count<salamander::trial_record_t>, &handler);
   lc.subscribe("SAL_BODY_STATE", &MemqHandler::Body, &handler);
+  lc.subscribe("SAL_MUSCLE_ACTIVATION", &MemqHandler::Count<salamander::muscle_activation_t>,
+               &handler);
   lc.subscribe("SAL_FOOT_CONTACT", &MemqHandler::Foot, &handler);
+  lc.subscribe("SAL_CONTROLLER_STATE", &MemqHandler::Count<salamander::controller_state_t>,
+               &handler);
+  lc.subscribe("SAL_TRIAL_END", &MemqHandler::Count<salamander::trial_end_t>, &handler);
 
   constexpr int n = 5;
   WriteTrial(w, n);

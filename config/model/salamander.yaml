@@ -54,7 +54,7 @@ legs:
 # Joint range stops: a one-sided spring-damper beyond each limit (our choice of values:
 # stiff enough to hold a muscle at full activation within 2 degrees).
 joint_stops:
-  stiffness_Nmm_rad: 2000.0
+  stiffness_Nmm_rad: 3000.0
   damping_Nmm_ms_rad: 20.0
 
 # Table 2: muscle parameters; alpha, beta, gamma in N mm, delta in N mm ms.

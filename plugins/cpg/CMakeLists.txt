@@ -29,6 +29,4 @@ salamander_add_plugin(cpg SOURCES src/plugin.cpp NAME cpg)
 target_link_libraries(cpg PRIVATE salamander_cpg_core)
 # Hidden visibility does not reach std:: template instantiations (libstdc++ gives namespace std
 # default visibility); the version script makes everything but the entry point local.
-target_link_options(cpg PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cpg.map)
-set_property(TARGET cpg APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpg.map)
 salamander_strict(cpg)

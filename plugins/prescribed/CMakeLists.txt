@@ -13,5 +13,3 @@ target_link_libraries(prescribed PRIVATE salamander_prescribed_core)
 salamander_strict(prescribed)
 # Hidden visibility does not reach std:: template instantiations (libstdc++ gives namespace std
 # default visibility); the version script makes everything but the entry point local.
-target_link_options(prescribed PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/prescribed.map)
-set_property(TARGET prescribed APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/prescribed.map)

@@ -12,5 +12,3 @@ target_link_libraries(tonic PRIVATE salamander_tonic_core)
 salamander_strict(tonic)
 # Hidden visibility does not reach std:: template instantiations (libstdc++ gives namespace std
 # default visibility); the version script makes everything but the entry point local.
-target_link_options(tonic PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/tonic.map)
-set_property(TARGET tonic APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tonic.map)

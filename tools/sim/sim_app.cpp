@@ -62,11 +62,12 @@ running from it), then <prefix>/lib/salamander/plugins. Configs given by name ar
 SALAMANDER_CONFIG_PATH, then the source tree (from a build tree), then
 <prefix>/share/salamander/config.
 
-Snapshots: a resumed trial continues bit-identically for the fixed-order integrator state it
-saves (time, q, u, held activations, controller state, recorded samples, the integrator's
-predicted step); adaptive integrators restart their step-size history at the resume point, so
-for them the continuation agrees to the integrator's accuracy, not to the bit (see
-docs/decisions.md).
+Snapshots: --resume restores what --snapshot saved (time, q, u, held activations, heading,
+muscle work, the integrator's predicted next step, the controller's state, the samples so far).
+With semi_explicit_euler2 (the default), rk3, rk_merson and verlet the resumed trial is
+bit-identical to the uninterrupted one. With cpodes (internal BDF history that is not saved)
+and with the cpg plugin's default CVODE mode (restart_each_tick: false) it agrees only to the
+integrators' accuracy.
 
 Exit codes: 0 ok; 1 bad input (config, flags, plugin); 2 the trial diverged or the controller
 failed; 130/143 interrupted by SIGINT/SIGTERM.
@@ -169,6 +170,14 @@ void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
   std::printf("status: %s%s%s\n", r.status.c_str(), r.diagnosis.empty() ? "" : " — ", r.diagnosis.c_str());
   std::printf("simulated %.3f s in %.3f s wall: real-time factor %.2f (%lld integrator steps)\n",
               r.sim_time_s, r.wall_s, r.real_time_factor, static_cast<long long>(r.integrator_steps));
+  if (!r.samples.empty()) {
+    const Sample& f = r.samples.back();
+    std::printf("final state: t %.3f s; COM (%.4f, %.4f, %.4f) m; heading %.1f deg; belly clearance %.2f mm;"
+                " feet down %d%d%d%d (lf rf lh rh); KE %.3g J\n",
+                f.time_s, f.com_m[0], f.com_m[1], f.com_m[2], f.heading_rad * 180 / M_PI,
+                f.lowest_body_z_m * 1e3, f.foot_down[0], f.foot_down[1], f.foot_down[2], f.foot_down[3],
+                f.kinetic_energy_J);
+  }
   if (!r.has_metrics) return;
   std::printf("distance %.4f m; speed %.4f m/s = %.3f body lengths/s (window %.2f-%.2f s, %d cycles)\n",
               m.distance_m, m.speed_m_s, m.speed_bl_s, m.window_start_s, m.window_end_s, m.num_cycles);
@@ -195,6 +204,9 @@ int Run(int argc, char** argv) {
     return 0;
   }
   if (a.config.empty()) Usage("--config is required");
+  // From here on a signal stops the trial cleanly (the trial polls the flag every tick).
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   const std::string config_path = FindConfigFile(a.config);
   // --controller replaces the controller section: the plugin given, parameters at defaults
   // unless --set gives them.
@@ -261,8 +273,6 @@ int Run(int argc, char** argv) {
     writer->WriteRecord(rec, 0);
   }
 
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
   TrialOptions opt;
   if (tel_obs) opt.observers.push_back(tel_obs.get());
   opt.stop_flag = &g_stop;

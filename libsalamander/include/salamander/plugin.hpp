@@ -14,6 +14,7 @@
 /// Header-only and independent of libsalamander's binary: a plugin needs only these headers.
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <exception>
 #include <map>
 #include <memory>
@@ -77,6 +78,15 @@ struct Instance {
   Sensors sensors;
   std::vector<double> activations;
   std::vector<std::pair<std::string, double>> telemetry;
+  // Every telemetry name ever reported, so the pointers handed out stay valid until destroy().
+  std::deque<std::string> names;
+  std::map<std::string, const char*> name_ptr;
+  const char* Intern(const std::string& n) {
+    auto it = name_ptr.find(n);
+    if (it != name_ptr.end()) return it->second;
+    names.push_back(n);
+    return name_ptr[n] = names.back().c_str();
+  }
 };
 
 template <class T>
@@ -145,8 +155,8 @@ struct Table {
     } catch (...) {
       inst->telemetry.clear();
     }
-    for (size_t i = 0; i < inst->telemetry.size() && i < cap; ++i) {
-      names[i] = inst->telemetry[i].first.c_str();
+    for (size_t i = 0; names && values && i < inst->telemetry.size() && i < cap; ++i) {
+      names[i] = inst->Intern(inst->telemetry[i].first);
       values[i] = inst->telemetry[i].second;
     }
     return inst->telemetry.size();

@@ -111,8 +111,7 @@ class Simulation {
   // Test and tool hooks (they change the state; call between steps).
   void SetJointAngle(const std::string& joint, double angle_rad);
   void SetJointRate(const std::string& joint, double rate_rad_s);
-  /// Pins the root (trunk2) in the air at height z (m) without moving it; used by tests
-  /// of isolated joints. Turns gravity and ground off when `float_free` is true.
+  /// Turns gravity on or off (tests of isolated joints; buoyancy in water follows it).
   void SetGravityEnabled(bool on);
   /// A constant world-frame force (N) on a segment's centre, from the next step on.
   void SetExternalForce(const std::string& segment, const std::array<double, 3>& force_N);

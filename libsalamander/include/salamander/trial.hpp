@@ -75,7 +75,7 @@ struct TrialOptions {
 };
 
 struct TrialResult {
-  std::string status = "ok";  ///< ok | diverged | controller_failed | interrupted
+  std::string status = "ok";  ///< ok | diverged | controller_failed | interrupted | telemetry_failed
   std::string diagnosis;
   double sim_time_s = 0;
   double wall_s = 0;
@@ -93,8 +93,9 @@ struct TrialResult {
 TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Controller& controller,
                      const TrialOptions& options = {});
 
-/// Metrics options for a trial (cycle period, environment, body facts).
-MetricsOptions TrialMetricsOptions(const TrialConfig& config, const Simulation& sim,
+/// Metrics options for a trial (cycle period, environment, body facts from the model
+/// parameters) — the one definition used by the simulator and by log analysis.
+MetricsOptions TrialMetricsOptions(const TrialConfig& config, const ModelParams& model,
                                    double controller_frequency_hz);
 
 /// The library's version (project(VERSION)).

@@ -240,8 +240,14 @@ size_t ConfigNode::size() const { return impl_->node.size(); }
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
   if (!impl_->node.IsMap()) return keys;
-  for (auto it = impl_->node.begin(); it != impl_->node.end(); ++it)
-    keys.push_back(it->first.as<std::string>());
+  for (auto it = impl_->node.begin(); it != impl_->node.end(); ++it) {
+    if (!it->first.IsScalar()) {
+      const int line = it->first.Mark().line >= 0 ? it->first.Mark().line + 1 : impl_->line;
+      throw ConfigError(impl_->Where().source, line,
+                        "a key in '" + impl_->path + "' is a list or map; keys must be plain names");
+    }
+    keys.push_back(it->first.Scalar());
+  }
   return keys;
 }
 
@@ -395,6 +401,7 @@ void ConfigNode::Set(const std::string& dotted_key, const std::string& value_tex
     if (!next.IsDefined() || next.IsNull()) {
       cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
       next = cur[parts[i]];
+      impl_->doc->overrides[path] = {source, 0};  // a map that exists only through this --set
     } else if (!next.IsMap()) {
       throw ConfigError(source, 0, "cannot set '" + dotted_key + "': '" + path + "' is not a map");
     }

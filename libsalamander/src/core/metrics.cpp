@@ -311,6 +311,23 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
   } else {
     out += "null";
   }
+  // Mean stance and swing durations per limb (s); null in water.
+  for (const auto& [key, values] : {std::pair<const char*, const std::array<double, 4>*>{"stance_s", &m.stance_s},
+                                    std::pair<const char*, const std::array<double, 4>*>{"swing_s", &m.swing_s}}) {
+    Key(out, key);
+    if (!m.has_gait) {
+      out += "null";
+      continue;
+    }
+    out += '{';
+    for (int k = 0; k < kNumLimbs; ++k) {
+      if (k) out += ", ";
+      AppendString(out, kLimbNames[k]);
+      out += ": ";
+      AppendNumber(out, (*values)[k]);
+    }
+    out += '}';
+  }
   Key(out, "upright");
   out += m.upright ? "true" : "false";
   Key(out, "forward");

@@ -142,17 +142,20 @@ const salamander_plugin* OpenTable(const std::string& path, void** handle) {
     dlclose(h);
     throw PluginError("controller plugin '" + path + "': entry point returned no table");
   }
-  if (t->abi_version != SALAMANDER_PLUGIN_ABI_VERSION) {
+  // Read what the messages need before dlclose() unmaps the table.
+  const uint32_t abi_version = t->abi_version;
+  if (abi_version != SALAMANDER_PLUGIN_ABI_VERSION) {
     dlclose(h);
     throw PluginError("controller plugin '" + path + "': plugin ABI version " +
-                      std::to_string(t->abi_version) + ", this host expects " +
+                      std::to_string(abi_version) + ", this host expects " +
                       std::to_string(SALAMANDER_PLUGIN_ABI_VERSION) +
                       "; rebuild the plugin against this libsalamander");
   }
-  if (t->struct_size < sizeof(salamander_plugin)) {
+  const uint32_t struct_size = t->struct_size;
+  if (struct_size < sizeof(salamander_plugin)) {
     dlclose(h);
     throw PluginError("controller plugin '" + path + "': function table is " +
-                      std::to_string(t->struct_size) + " bytes, expected at least " +
+                      std::to_string(struct_size) + " bytes, expected at least " +
                       std::to_string(sizeof(salamander_plugin)) +
                       "; rebuild the plugin against this libsalamander");
   }

@@ -30,12 +30,6 @@ namespace salamander {
 
 using namespace SimTK;
 
-Environment ParseEnvironment(const std::string& name) {
-  if (name == "ground") return Environment::kGround;
-  if (name == "water") return Environment::kWater;
-  throw std::invalid_argument("unknown environment '" + name + "'; known: ground, water");
-}
-const char* EnvironmentName(Environment e) { return e == Environment::kGround ? "ground" : "water"; }
 
 namespace {
 
@@ -952,6 +946,11 @@ void Simulation::RestoreState(const std::string& text) {
   m.state = s;
   if (step > 0) m.integ->setInitialStepSize(step);
   m.integ->initialize(m.state);
+  // initialize() projects (renormalises the root quaternion) where an uninterrupted run would
+  // not have: put the saved coordinates back so the continuation is bit-identical.
+  State& adv = m.integ->updAdvancedState();
+  adv.updQ() = s.getQ();
+  adv.updU() = s.getU();
   m.initialized = true;
   m.dirty = false;
 }

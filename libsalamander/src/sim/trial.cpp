@@ -1,8 +1,5 @@
 #include "salamander/trial.hpp"
 
-#include <dlfcn.h>
-#include <sys/stat.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -13,107 +10,11 @@
 
 #include "salamander/plugin_loader.hpp"
 
-#ifndef SALAMANDER_SOURCE_CONFIG_DIR
-#define SALAMANDER_SOURCE_CONFIG_DIR ""
-#endif
-
 namespace salamander {
 
 const char* LibraryVersion() { return SALAMANDER_VERSION; }
 
 namespace {
-
-bool IsFile(const std::string& p) {
-  struct stat st;
-  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
-std::string Dirname(const std::string& p) {
-  auto s = p.rfind('/');
-  return s == std::string::npos ? "." : p.substr(0, s);
-}
-std::string ThisLibrary() {
-  Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&ThisLibrary), &info) && info.dli_fname) {
-    char buf[4096];
-    if (realpath(info.dli_fname, buf)) return buf;
-    return info.dli_fname;
-  }
-  return "";
-}
-
-TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector<std::string>& sets) {
-  for (size_t i = 0; i < sets.size(); ++i) {
-    const std::string source = "--set " + std::to_string(i + 1);
-    auto kv = ParseSetArgument(sets[i], source);
-    root.Set(kv.first, kv.second, source);
-  }
-  TrialConfig c;
-  c.root = root;
-  c.file = file;
-  root.CheckKeys({"trial", "simulation", "telemetry", "controller"});
-  if (!root.Has("trial")) root.Set("trial", "{}", file);
-  ConfigNode trial = root["trial"];
-  trial.CheckKeys({"environment", "duration_s", "seed", "perturb", "stimulation_end_s",
-                   "cycle_period_s", "control_step_s"});
-  const std::string env = trial.GetString("environment", "ground");
-  try {
-    c.sim.environment = ParseEnvironment(env);
-  } catch (const std::invalid_argument& e) {
-    trial["environment"].Fail(std::string("key 'trial.environment': ") + e.what());
-  }
-  c.duration_s = trial.GetDouble("duration_s", 10.0);
-  if (!(c.duration_s > 0)) trial["duration_s"].Fail("key 'trial.duration_s': expected a positive duration");
-  const int64_t seed = trial.GetInt("seed", 1);
-  if (seed < 0) trial["seed"].Fail("key 'trial.seed': expected a non-negative integer");
-  c.sim.seed = static_cast<uint64_t>(seed);
-  c.sim.perturb = trial.GetBool("perturb", true);
-  if (trial.Has("stimulation_end_s")) c.stimulation_end_s = trial["stimulation_end_s"].AsDouble(0, 1e6);
-  if (trial.Has("cycle_period_s")) c.cycle_period_s = trial["cycle_period_s"].AsDouble(1e-3, 1e3);
-  c.sim.control_step_s = trial.Has("control_step_s") ? trial["control_step_s"].AsDouble(1e-5, 0.1)
-                                                     : trial.GetDouble("control_step_s", 1e-3);
-
-  if (!root.Has("simulation")) root.Set("simulation", "{}", file);
-  ConfigNode sim = root["simulation"];
-  sim.CheckKeys({"integrator", "accuracy", "max_step_s", "min_step_s", "max_steps_per_tick"});
-  c.sim.integrator.method = sim.GetString("integrator", c.sim.integrator.method);
-  c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
-                                                  : sim.GetDouble("accuracy", c.sim.integrator.accuracy);
-  c.sim.integrator.max_step_s = sim.GetDouble("max_step_s", 0.0);
-  c.sim.integrator.min_step_s = sim.GetDouble("min_step_s", c.sim.integrator.min_step_s);
-  c.sim.integrator.max_steps_per_tick =
-      static_cast<int>(sim.GetInt("max_steps_per_tick", c.sim.integrator.max_steps_per_tick));
-
-  if (!root.Has("telemetry")) root.Set("telemetry", "{}", file);
-  ConfigNode tel = root["telemetry"];
-  tel.CheckKeys({"period_s", "channel_prefix"});
-  c.telemetry_period_s = tel.GetDouble("period_s", c.telemetry_period_s);
-  const double ratio = c.telemetry_period_s / c.sim.control_step_s;
-  if (!(ratio >= 1) || std::abs(ratio - std::round(ratio)) > 1e-9)
-    tel["period_s"].Fail("key 'telemetry.period_s': " + tel["period_s"].Text() +
-                         " s is not a whole number of control steps (" +
-                         std::to_string(c.sim.control_step_s) + " s)");
-  c.channel_prefix = tel.GetString("channel_prefix", c.channel_prefix);
-
-  if (!root.Has("controller")) root.Set("controller", "{plugin: tonic}", file);
-  ConfigNode ctl = root["controller"];
-  if (!ctl.IsMap()) ctl.Fail("key 'controller': expected a map with 'plugin'");
-  c.controller = ctl.GetString("plugin", "tonic");
-  // The plugin's own section is controller.<name> (name = file stem for a path).
-  std::string stem = c.controller;
-  if (auto s = stem.rfind('/'); s != std::string::npos) stem = stem.substr(s + 1);
-  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".so") == 0) stem.resize(stem.size() - 3);
-  for (const auto& key : ctl.Keys()) {
-    if (key == "plugin") continue;
-    if (key != stem)
-      ctl[key].Fail("key 'controller." + key + "': the section for plugin '" + c.controller +
-                    "' is 'controller." + stem + "'");
-  }
-  if (ctl.Has(stem)) {
-    c.has_controller_section = true;
-    c.controller_section = ctl[stem];
-  }
-  return c;
-}
 
 // Binary snapshot: magic, then length-prefixed blocks.
 void PutBlock(std::ostream& o, const std::string& bytes) {
@@ -226,57 +127,13 @@ double FrequencyOf(const std::vector<std::pair<std::string, double>>& tel) {
 
 }  // namespace
 
-TrialConfig LoadTrialConfig(const std::string& path, const std::vector<std::string>& sets) {
-  return FromRoot(ConfigNode::LoadFile(path), path, sets);
-}
-
-TrialConfig LoadTrialConfigNode(ConfigNode root, const std::vector<std::string>& sets) {
-  const std::string file = root.file();
-  return FromRoot(root, file, sets);
-}
-
-TrialConfig LoadTrialConfigString(const std::string& text, const std::string& source,
-                                  const std::vector<std::string>& sets) {
-  return FromRoot(ConfigNode::LoadString(text, source), source, sets);
-}
-
-std::string FindConfigFile(const std::string& spec) {
-  std::vector<std::string> tried;
-  auto candidates = [&](const std::string& dir) {
-    std::vector<std::string> c;
-    const std::string base = dir.empty() ? spec : dir + "/" + spec;
-    c.push_back(base);
-    c.push_back(base + ".yaml");
-    if (!dir.empty()) c.push_back(dir + "/trials/" + spec + ".yaml");
-    return c;
-  };
-  std::vector<std::string> dirs = {""};
-  if (const char* env = std::getenv("SALAMANDER_CONFIG_PATH")) {
-    std::stringstream ss(env);
-    for (std::string d; std::getline(ss, d, ':');)
-      if (!d.empty()) dirs.push_back(d);
-  }
-  const std::string lib = ThisLibrary();
-  const std::string src = SALAMANDER_SOURCE_CONFIG_DIR;
-  // The source tree's config counts only for a library running from its build tree.
-  if (!lib.empty() && Dirname(lib) == SALAMANDER_BUILD_LIB_DIR) dirs.push_back(src);
-  if (!lib.empty()) dirs.push_back(Dirname(Dirname(lib)) + "/" + SALAMANDER_INSTALL_CONFIG_SUBDIR);
-  for (const auto& d : dirs)
-    for (const auto& c : candidates(d)) {
-      if (IsFile(c)) return c;
-      tried.push_back(c);
-    }
-  std::string t;
-  for (const auto& x : tried) t += "\n  " + x;
-  throw std::runtime_error("config '" + spec + "' not found; tried:" + t);
-}
-
-MetricsOptions TrialMetricsOptions(const TrialConfig& c, const Simulation& sim, double freq) {
+MetricsOptions TrialMetricsOptions(const TrialConfig& c, const ModelParams& model, double freq) {
   MetricsOptions o;
   o.cycle_period_s = c.cycle_period_s > 0 ? c.cycle_period_s : (freq > 0 ? 1.0 / freq : 0.0);
   o.on_ground = c.sim.environment == Environment::kGround;
-  o.body_length_m = sim.body_length_m();
-  o.total_mass_kg = sim.total_mass_kg();
+  o.body_length_m = 0;
+  for (const auto& seg : model.segments) o.body_length_m += seg.length_m;
+  o.total_mass_kg = model.total_mass_kg();
   o.stimulation_end_s = c.stimulation_end_s;
   return o;
 }
@@ -297,10 +154,20 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
     throw std::invalid_argument("a snapshot time needs a snapshot file");
 
   std::vector<std::pair<std::string, double>> tel;
+  // An observer that fails (a full disk, a vanished network) ends the trial with status
+  // telemetry_failed; what was recorded is kept.
+  bool telemetry_failed = false;
   auto record = [&]() {
     r.samples.push_back(sim.CurrentSample());
     tel = controller.Telemetry();
-    for (auto* o : options.observers) o->OnSample(r.samples.back(), tel);
+    if (telemetry_failed) return;
+    try {
+      for (auto* o : options.observers) o->OnSample(r.samples.back(), tel);
+    } catch (const std::exception& e) {
+      telemetry_failed = true;
+      r.status = "telemetry_failed";
+      r.diagnosis = e.what();
+    }
   };
   if (!options.resume_path.empty()) {
     std::ifstream in(options.resume_path, std::ios::binary);
@@ -326,7 +193,7 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
   const auto wall0 = std::chrono::steady_clock::now();
   const double sim0 = sim.time_s();
   const int64_t progress_every = std::max<int64_t>(1, n_ticks / 100);
-  while (sim.tick() < n_ticks) {
+  while (sim.tick() < n_ticks && !telemetry_failed) {
     if (options.stop_flag && *options.stop_flag) {
       r.status = "interrupted";
       r.diagnosis = "interrupted by a signal";
@@ -349,6 +216,11 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
     } catch (const std::exception& e) {
       r.status = "controller_failed";
       r.diagnosis = e.what();
+      if (r.diagnosis.find(" at t=") == std::string::npos) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " at t=%.6f s", sim.time_s());
+        r.diagnosis += buf;
+      }
       break;
     }
     try {
@@ -384,9 +256,18 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
   // The last state is always recorded, so the log ends where the trial ended.
   if (r.samples.empty() || r.samples.back().utime != static_cast<int64_t>(std::llround(sim.time_s() * 1e6)))
     record();
-  for (auto* o : options.observers) o->OnEnd(r.samples.back(), r.status, r.diagnosis);
+  for (auto* o : options.observers) {
+    try {
+      o->OnEnd(r.samples.back(), r.status, r.diagnosis);
+    } catch (const std::exception& e) {
+      if (r.status == "ok") {
+        r.status = "telemetry_failed";
+        r.diagnosis = e.what();
+      }
+    }
+  }
   try {
-    r.metrics = ComputeMetrics(r.samples, TrialMetricsOptions(config, sim, FrequencyOf(tel)));
+    r.metrics = ComputeMetrics(r.samples, TrialMetricsOptions(config, model, FrequencyOf(tel)));
     r.has_metrics = true;
   } catch (const std::exception&) {
     r.has_metrics = false;

@@ -145,8 +145,9 @@ std::array<double, kNumMuscles> CpgController::Activations(const std::array<doub
     const double fold = swimming ? o.fold_retractor : 0.0;
     e[LimbMuscleIndex(l, kProtractor)] = clamp01(o.gain_limb * r * (1.0 + std::cos(th)));
     e[LimbMuscleIndex(l, kRetractor)] = clamp01(o.gain_limb * r * (1.0 - std::cos(th)) + fold);
-    e[LimbMuscleIndex(l, kAbductor)] = clamp01(o.gain_limb * r * (1.0 + std::cos(th + lead)));
-    e[LimbMuscleIndex(l, kAdductor)] = clamp01(o.gain_limb * r * (1.0 - std::cos(th + lead)));
+    const double abd = on ? o.abductor_tonic : 0.0, add = on ? o.adductor_tonic : 0.0;
+    e[LimbMuscleIndex(l, kAbductor)] = clamp01(abd + o.gain_limb * r * (1.0 + std::cos(th + lead)));
+    e[LimbMuscleIndex(l, kAdductor)] = clamp01(add + o.gain_limb * r * (1.0 - std::cos(th + lead)));
     e[LimbMuscleIndex(l, kExtensor)] = on ? clamp01(o.extensor_tonic) : 0.0;
     e[LimbMuscleIndex(l, kFlexor)] = on ? clamp01(o.flexor_tonic) : 0.0;
   }

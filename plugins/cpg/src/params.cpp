@@ -60,6 +60,8 @@ CpgOptions ParseOptions(const PluginParams& p) {
   num("abductor_lead", out.abductor_lead);
   num("extensor_tonic", out.extensor_tonic);
   num("flexor_tonic", out.flexor_tonic);
+  num("abductor_tonic", out.abductor_tonic);
+  num("adductor_tonic", out.adductor_tonic);
   num("fold_retractor", out.fold_retractor);
   if (n.body.d_low > n.body.d_high)
     throw std::invalid_argument("cpg: body_d_low exceeds body_d_high");

@@ -128,13 +128,16 @@ void PrescribedController::Evaluate(double t, std::vector<double>& act) const {
   const std::vector<Drive>& drives = turning ? turn_ : base_;
   act.resize(drives.size());
   const double ft = config_.frequency_Hz * t;
+  // Start-up: w grows 0 -> 1 over [0, onset_s) and ||sin^3|| is scaled by it, so the animal
+  // starts from the Eq.-3 ("stance") posture: Eq. 3 muscles at A, Eq. 2 muscles at their offset.
+  const double w = config_.onset_s > 0 && t < config_.onset_s ? std::max(0.0, t / config_.onset_s) : 1.0;
   for (size_t i = 0; i < drives.size(); ++i) {
     const Drive& d = drives[i];
     double e = d.offset;
     if (d.eq != Drive::Eq::kConst) {
       const double theta = kTwoPi * Frac(ft - d.lag);
-      e += d.eq == Drive::Eq::kEp ? PatternEp(d.amplitude, theta, config_.rectify)
-                                  : PatternEr(d.amplitude, theta, config_.rectify);
+      const double r = w * RectifiedSinCubed(theta, config_.rectify);
+      e += d.eq == Drive::Eq::kEp ? d.amplitude * r : d.amplitude * (1.0 - r);
     }
     if (turning && bend_mask_[i]) e += config_.bend_increment;
     if (!std::isfinite(e)) throw std::logic_error("prescribed: non-finite activation");

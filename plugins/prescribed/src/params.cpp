@@ -79,6 +79,7 @@ PrescribedConfig ParseConfig(const PluginParams& p) {
   PrescribedConfig c;
   c.gait = ParseGait(p.Text("gait"));
   c.frequency_Hz = Num(p, "frequency_Hz");
+  c.onset_s = Num(p, "onset_s");
   c.rectify = ParseRectify(p.Text("rectify"));
   c.axial_amplitude = Num(p, "axial_amplitude");
   c.tail_amplitude = Num(p, "tail_amplitude");

@@ -18,6 +18,8 @@ struct OutputOptions {
   double abductor_lead = 0.09;  ///< cycles by which the abductor leads the protractor
   double extensor_tonic = 0.3;  ///< knee/elbow extensor while the network is on
   double flexor_tonic = 0.3;    ///< knee/elbow flexor while the network is on
+  double abductor_tonic = 0.2;  ///< added to the abductor while the network is on
+  double adductor_tonic = 0.3;  ///< added to the adductor while the network is on
   double fold_retractor = 0.6;  ///< retractor activation folding the limbs back when swimming
 };
 
@@ -83,6 +85,10 @@ inline constexpr salamander_param_decl kCpgParams[] = {
      "tonic knee/elbow extensor activation while the network is on"},
     {"flexor_tonic", SALAMANDER_PARAM_DOUBLE, "1", "0.3", 0.0, 1.0,
      "tonic knee/elbow flexor activation while the network is on"},
+    {"abductor_tonic", SALAMANDER_PARAM_DOUBLE, "1", "0.2", 0.0, 1.0,
+     "tonic activation added to the abductor (foot lift) while the network is on"},
+    {"adductor_tonic", SALAMANDER_PARAM_DOUBLE, "1", "0.3", 0.0, 1.0,
+     "tonic activation added to the adductor while the network is on (> abductor: holds the body up)"},
     {"fold_retractor", SALAMANDER_PARAM_DOUBLE, "1", "0.6", 0.0, 1.0,
      "retractor activation that folds the limbs back while swimming (limbs off, body on)"},
     {"feedback_kind", SALAMANDER_PARAM_STRING, "", "none", 0.0, 0.0,

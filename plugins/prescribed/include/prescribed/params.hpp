@@ -39,6 +39,9 @@ inline constexpr salamander_param_decl kPrescribedParams[] = {
      "walking | trotting | swimming: selects the default phase tables (phase params override)"},
     {"frequency_Hz", SALAMANDER_PARAM_DOUBLE, "Hz", "2.0", 0.01, 20.0,
      "one frequency f for every unit (2.0 = the paper's 500 ms cycle)"},
+    {"onset_s", SALAMANDER_PARAM_DOUBLE, "s", "0.0", 0.0, 1e6,
+     "start-up: ||sin^3|| is scaled by t / onset_s over [0, onset_s), so the gait grows out of "
+     "the stance posture (Eq. 3 muscles at A, Eq. 2 muscles at their offset); 0 = off"},
     {"rectify", SALAMANDER_PARAM_STRING, "", "half", 0, 0,
      "||x|| of Eqs. 2-3: half = max(x, 0) (default), abs = |x|"},
     {"axial_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.02", 0.0, 1.0,
@@ -110,6 +113,7 @@ inline constexpr size_t kNumPrescribedParams =
 struct PrescribedConfig {
   Gait gait = Gait::kWalking;
   double frequency_Hz = 2.0;
+  double onset_s = 0;
   Rectify rectify = Rectify::kHalf;
   double axial_amplitude = 0, tail_amplitude = 0;
   std::vector<double> axial_amplitudes;  // empty or 14

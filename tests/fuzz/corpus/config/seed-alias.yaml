@@ -1,0 +1,3 @@
+trial:
+  seed: &a 1
+  duration_s: *a

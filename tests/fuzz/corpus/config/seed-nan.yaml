@@ -1,0 +1,1 @@
+trial: {duration_s: .nan}

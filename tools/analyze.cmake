@@ -1,0 +1,5 @@
+add_executable(salamander-analyze ${CMAKE_CURRENT_SOURCE_DIR}/analyze/main.cpp)
+target_link_libraries(salamander-analyze PRIVATE salamander::salamander)
+salamander_strict(salamander-analyze)
+set_target_properties(salamander-analyze PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS salamander-analyze RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

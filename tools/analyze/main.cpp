@@ -1,0 +1,85 @@
+// salamander-analyze: the trial metrics of an LCM log (from salamander-sim --log or lcm-logger),
+// computed by the same library code as the simulator's own summary, so a log analysed later
+// gives identical numbers (DESIGN 10a).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "salamander/salamander.hpp"
+
+namespace {
+
+const char* kHelp = R"(usage: salamander-analyze LOG [--json FILE] [--prefix SAL_] [--model NAME|FILE]
+
+Reads an LCM log of a trial and prints speed, distance, heading change, duty factor per limb,
+the feet-down histogram, uprightness and cost of transport (as a table, and as JSON with the
+same stable keys as salamander-sim --summary-json). The cycle period, environment and turning
+window come from the trial record in the log.
+)";
+
+int Run(int argc, char** argv) {
+  std::string log, json, prefix = salamander::kDefaultChannelPrefix, model = "model/salamander";
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kHelp;
+      return 0;
+    } else if (a == "--version") {
+      std::cout << "salamander-analyze " << salamander::LibraryVersion() << "\n";
+      return 0;
+    } else if (a == "--json") json = value();
+    else if (a == "--prefix") prefix = value();
+    else if (a == "--model") model = value();
+    else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "' (see --help)");
+    else log = a;
+  }
+  if (log.empty()) throw std::invalid_argument("no log given (see --help)");
+  const salamander::LogContents c = salamander::ReadLog(log, prefix);
+  if (!c.has_record) throw std::runtime_error("log '" + log + "' has no " + prefix + "TRIAL_RECORD");
+  if (c.samples.empty()) throw std::runtime_error("log '" + log + "' has no samples");
+  const salamander::TrialConfig cfg =
+      salamander::LoadTrialConfigString(c.record.config_text, log + " (trial record)");
+  const salamander::ModelParams mp = salamander::LoadModelFile(salamander::FindConfigFile(model));
+  double freq = 0;
+  if (!c.controller_values.empty())
+    for (const auto& kv : c.controller_values.back())
+      if (kv.first == "frequency_Hz") freq = kv.second;
+  const salamander::MetricsOptions o = salamander::TrialMetricsOptions(cfg, mp, freq);
+  const salamander::Metrics m = salamander::ComputeMetrics(c.samples, o);
+  const std::string status = c.end_status.empty() ? "unfinished" : c.end_status;
+  std::printf("log %s: %zu samples, %.3f s, status %s, controller %s\n", log.c_str(), c.samples.size(),
+              c.samples.back().time_s, status.c_str(), c.record.controller_name.c_str());
+  std::printf("distance %.4f m; speed %.4f m/s = %.3f body lengths/s; heading change %.1f deg\n",
+              m.distance_m, m.speed_m_s, m.speed_bl_s, m.heading_change_deg);
+  std::printf("upright %s; forward %s; cost of transport %.4g\n", m.upright ? "yes" : "no",
+              m.forward ? "yes" : "no", m.cost_of_transport);
+  if (m.has_gait) {
+    std::printf("duty factor   lf %.3f  rf %.3f  lh %.3f  rh %.3f\n", m.duty_factor[0], m.duty_factor[1],
+                m.duty_factor[2], m.duty_factor[3]);
+    std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
+                m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
+  }
+  if (!json.empty()) {
+    std::ofstream out(json);
+    out << salamander::MetricsToJson(m, c.samples.back().time_s, status, 0.0) << "\n";
+    if (!out) throw std::runtime_error("cannot write '" + json + "'");
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "salamander-analyze: %s\n", e.what());
+    return 1;
+  }
+}
