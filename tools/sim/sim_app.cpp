@@ -54,6 +54,8 @@ Runs one trial of the salamander model and prints a summary.
   --resume FILE          continue a trial from a snapshot (same config and options)
   --print-config         print the resolved config (trial, plugin parameters, model) and exit
   --list-plugins         list the controller plugins found, with the search path
+  --describe-plugin NAME|PATH  print a plugin's declared parameters (name, type, unit,
+                         default, range) as a Markdown table
   --quiet                no progress bar and no summary table
   --help, --version
 
@@ -80,6 +82,7 @@ struct Args {
   double duration = -1, realtime = 0, snapshot_at = -1;
   int64_t seed = -1;
   bool print_config = false, list_plugins = false, quiet = false;
+  std::string describe_plugin;
 };
 
 [[noreturn]] void Usage(const std::string& msg) {
@@ -134,6 +137,7 @@ Args Parse(int argc, char** argv, bool* done) {
     else if (f == "--resume") a.resume = value();
     else if (f == "--print-config") a.print_config = true;
     else if (f == "--list-plugins") a.list_plugins = true;
+    else if (f == "--describe-plugin") a.describe_plugin = value();
     else if (f == "--quiet") a.quiet = true;
     else Usage("unknown option '" + f + "'");
   }
@@ -141,30 +145,6 @@ Args Parse(int argc, char** argv, bool* done) {
   if (!a.snapshot.empty() && a.snapshot_at < 0) Usage("--snapshot needs --snapshot-at T");
   return a;
 }
-
-// Streams samples to LCM and/or a log file.
-class TelemetryObserver : public TrialObserver {
- public:
-  explicit TelemetryObserver(TelemetryWriter* w) : w_(w) {}
-  void OnSample(const Sample& s, const std::vector<std::pair<std::string, double>>& tel) override {
-    names_.clear();
-    values_.clear();
-    for (const auto& kv : tel) {
-      names_.push_back(kv.first);
-      values_.push_back(kv.second);
-    }
-    w_->WriteSample(s, names_, values_);
-  }
-  void OnEnd(const Sample& last, const std::string& status, const std::string& diag) override {
-    w_->WriteEnd(last.utime, last.time_s, status, diag);
-    w_->Close();
-  }
-
- private:
-  TelemetryWriter* w_;
-  std::vector<std::string> names_;
-  std::vector<double> values_;
-};
 
 void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
   std::printf("status: %s%s%s\n", r.status.c_str(), r.diagnosis.empty() ? "" : " — ", r.diagnosis.c_str());
@@ -201,6 +181,23 @@ int Run(int argc, char** argv) {
     for (const auto& d : PluginSearchPath()) std::cout << "  " << d << "\n";
     std::cout << "plugins:\n";
     for (const auto& n : KnownPlugins()) std::cout << "  " << n << "  (" << ResolvePlugin(n) << ")\n";
+    return 0;
+  }
+  if (!a.describe_plugin.empty()) {
+    const std::string path = ResolvePlugin(a.describe_plugin);
+    std::string name;
+    const auto params = DescribePlugin(path, &name);
+    std::cout << "Parameters of plugin '" << name << "' (" << path << "), section controller." << name
+              << ":\n\n| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+    for (const auto& p : params) {
+      std::cout << "| `" << p.name << "` | " << p.type << " | " << (p.unit.empty() ? "—" : p.unit) << " | `"
+                << p.default_value << "` | ";
+      if (p.type == "double" || p.type == "int" || p.type == "list")
+        std::cout << p.min << " … " << p.max;
+      else
+        std::cout << "—";
+      std::cout << " | " << p.doc << " |\n";
+    }
     return 0;
   }
   if (a.config.empty()) Usage("--config is required");

@@ -27,6 +27,7 @@ struct IntegratorSettings {
   std::string method = "semi_explicit_euler2";
   double accuracy = 1e-2;       ///< relative accuracy of error-controlled methods
   double max_step_s = 0;        ///< 0: at most one control step
+  double fixed_step_s = 0;      ///< > 0: no error control, every step this long (a divisor of the control step)
   double min_step_s = 1e-9;     ///< a step below this is a stall (diagnosis)
   int max_steps_per_tick = 10000;  ///< more is a stall (diagnosis)
 };

@@ -14,6 +14,7 @@
 #include "salamander/model.hpp"
 #include "salamander/sample.hpp"
 #include "salamander/simulation.hpp"
+#include "salamander/telemetry.hpp"
 
 namespace salamander {
 
@@ -59,6 +60,21 @@ class TrialObserver {
     (void)status;
     (void)diagnosis;
   }
+};
+
+/// Streams every sample to a TelemetryWriter (LCM URL and/or log file) and writes the trial
+/// end, then closes the writer so the log is complete however the trial stopped.
+class TelemetryObserver : public TrialObserver {
+ public:
+  explicit TelemetryObserver(TelemetryWriter* writer) : writer_(writer) {}
+  void OnSample(const Sample& sample,
+                const std::vector<std::pair<std::string, double>>& controller_values) override;
+  void OnEnd(const Sample& last, const std::string& status, const std::string& diagnosis) override;
+
+ private:
+  TelemetryWriter* writer_;
+  std::vector<std::string> names_;
+  std::vector<double> values_;
 };
 
 struct TrialOptions {

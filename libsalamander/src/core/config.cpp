@@ -377,8 +377,10 @@ void ConfigNode::Set(const std::string& dotted_key, const std::string& value_tex
     std::stringstream ss(value_text);
     YAML::Parser parser(ss);
     StrictChecker checker(source);
-    while (parser.HandleNextDocument(checker)) {
-    }
+    int docs = 0;
+    while (parser.HandleNextDocument(checker))
+      if (++docs > 1) throw ConfigError(source, 0, "value '" + value_text + "' of '" + dotted_key +
+                                                       "' is not a single YAML value");
     value = YAML::Load(value_text);
   } catch (const ConfigError& e) {
     throw ConfigError(source, 0, "value '" + value_text + "' of '" + dotted_key + "': " + e.message());

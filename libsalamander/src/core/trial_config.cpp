@@ -75,7 +75,7 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
 
   if (!root.Has("simulation")) root.Set("simulation", "{}", file);
   ConfigNode sim = root["simulation"];
-  sim.CheckKeys({"integrator", "accuracy", "max_step_s", "min_step_s", "max_steps_per_tick"});
+  sim.CheckKeys({"integrator", "accuracy", "max_step_s", "fixed_step_s", "min_step_s", "max_steps_per_tick"});
   c.sim.integrator.method = sim.GetString("integrator", c.sim.integrator.method);
   {
     const std::vector<std::string> known = {"semi_explicit_euler2", "rk_merson", "rk3", "cpodes", "verlet"};
@@ -88,6 +88,13 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
                                                   : sim.GetDouble("accuracy", c.sim.integrator.accuracy);
   c.sim.integrator.max_step_s = sim.GetDouble("max_step_s", 0.0);
+  c.sim.integrator.fixed_step_s = sim.GetDouble("fixed_step_s", 0.0);
+  if (c.sim.integrator.fixed_step_s > 0) {
+    const double n = c.sim.control_step_s / c.sim.integrator.fixed_step_s;
+    if (n < 1 - 1e-9 || std::abs(n - std::round(n)) > 1e-9)
+      sim["fixed_step_s"].Fail("key 'simulation.fixed_step_s': " + sim["fixed_step_s"].Text() +
+                               " s does not divide the control step");
+  }
   c.sim.integrator.min_step_s = sim.GetDouble("min_step_s", c.sim.integrator.min_step_s);
   c.sim.integrator.max_steps_per_tick =
       static_cast<int>(sim.GetInt("max_steps_per_tick", c.sim.integrator.max_steps_per_tick));

@@ -43,9 +43,10 @@ Inertia EllipticCylinderInertia(double m, double L, double a, double b) {
 
 // Inertia of a solid cylinder about its centre with unit axis d (radius r, length L).
 Inertia CylinderInertia(double m, double L, double r, const UnitVec3& d) {
-  const double ia = m * r * r / 2, it = m * (3 * r * r + L * L) / 12;
-  Mat33 I = it * Mat33(1) + (ia - it) * (Vec3(d) * ~Vec3(d));
-  return Inertia(SymMat33(I(0, 0), I(1, 0), I(1, 1), I(2, 0), I(2, 1), I(2, 2)));
+  const double ia = m * r * r / 2, it = m * (3 * r * r + L * L) / 12, k = ia - it;
+  // I = it 1 + (ia - it) d d^T, written out (Simbody's Mat33(1) trips gcc's -Warray-bounds).
+  return Inertia(Vec3(it + k * d[0] * d[0], it + k * d[1] * d[1], it + k * d[2] * d[2]),
+                 Vec3(k * d[0] * d[1], k * d[0] * d[2], k * d[1] * d[2]));
 }
 
 struct JointInfo {
@@ -95,7 +96,7 @@ struct Simulation::Impl {
   MultibodySystem system;
   SimbodyMatterSubsystem matter{system};
   GeneralForceSubsystem forces{system};
-  Force::Gravity* gravity = nullptr;
+  Force::Gravity gravity;  // a handle; the force subsystem owns the element
   std::vector<MobilizedBody> segments;  // 15 axial then 8 leg segments, SegmentNames() order
   std::vector<double> seg_len, seg_a, seg_b;  // axial: length, semi-width, semi-height
   std::array<LegGeom, 4> legs;
@@ -254,7 +255,7 @@ void ModelForces::calcForce(const State& s, Vector_<SpatialVec>& body_forces, Ve
       const Vec3 station = m.SegmentCentreStation(i);
       b.applyForceToBodyPoint(s, station, m.WaterForce(s, i), body_forces);
       // Buoyancy cancels the gravity in force now (none when a test turned gravity off).
-      const double g = m.gravity->getMagnitude(s);
+      const double g = m.gravity.getMagnitude(s);
       if (m.model.neutrally_buoyant && g > 0)
         b.applyForceToBodyPoint(s, station, Vec3(0, 0, b.getBodyMass(s) * g), body_forces);
     }
@@ -271,7 +272,7 @@ void Simulation::Impl::Build() {
   for (size_t i = 0; i < segment_names.size(); ++i) segment_index[segment_names[i]] = i;
   if (model.segments.size() != 15) throw std::invalid_argument("model needs 15 segments");
 
-  gravity = new Force::Gravity(forces, matter, -ZAxis, kGravity);
+  gravity = Force::Gravity(forces, matter, -ZAxis, kGravity);
   segments.resize(23);
   seg_len.assign(23, 0);
   seg_a.assign(23, 0);
@@ -515,33 +516,55 @@ void Simulation::Impl::MakeIntegrator() {
   integ->setAccuracy(is.accuracy);
   integ->setAllowInterpolation(false);
   integ->setReturnEveryInternalStep(false);
+  // stepTo() hands control back after this many internal steps, so a stall is seen at once.
+  integ->setInternalStepLimit(is.max_steps_per_tick + 1);
   integ->setMaximumStepSize(is.max_step_s > 0 ? is.max_step_s : settings.control_step_s);
+  if (is.fixed_step_s > 0) {
+    const double n = settings.control_step_s / is.fixed_step_s;
+    if (std::abs(n - std::round(n)) > 1e-9 || n < 1)
+      throw std::invalid_argument("fixed integrator step must divide the control step");
+    integ->setFixedStepSize(is.fixed_step_s);
+  }
 }
 
 void Simulation::Impl::CheckHealth() {
   const State& s = integ->getAdvancedState();
   char buf[256];
-  for (int i = 0; i < s.getNQ(); ++i)
-    if (!std::isfinite(s.getQ()[i])) {
-      std::snprintf(buf, sizeof buf, "t=%.6f s: non-finite state (q[%d]); the trial diverged",
-                    s.getTime(), i);
+  // Non-finite coordinates or speeds: name the segment whose mobilizer holds them.
+  for (size_t b = 0; b < segments.size(); ++b) {
+    const MobilizedBody& mb = segments[b];
+    const int q0 = mb.getFirstQIndex(s), nq = mb.getNumQ(s);
+    const int u0 = mb.getFirstUIndex(s), nu = mb.getNumU(s);
+    bool bad = false;
+    for (int i = q0; i < q0 + nq; ++i) bad |= !std::isfinite(s.getQ()[i]);
+    for (int i = u0; i < u0 + nu; ++i) bad |= !std::isfinite(s.getU()[i]);
+    if (bad) {
+      std::snprintf(buf, sizeof buf,
+                    "t=%.6f s: non-finite state at segment %s (its joint with the parent); the trial diverged",
+                    s.getTime(), segment_names[b].c_str());
       throw DivergenceError(buf);
     }
-  for (int i = 0; i < s.getNU(); ++i)
-    if (!std::isfinite(s.getU()[i])) {
-      std::snprintf(buf, sizeof buf, "t=%.6f s: non-finite state (u[%d]); the trial diverged",
-                    s.getTime(), i);
-      throw DivergenceError(buf);
-    }
+  }
   system.realize(s, Stage::Velocity);
   const double ke = matter.calcKineticEnergy(s);
   double length = 0;
   for (size_t i = 0; i < 15; ++i) length += seg_len[i];
   const double limit = 100 * total_mass * kGravity * length;
   if (!(ke <= limit)) {
+    // Name the fastest segment: where the energy went.
+    size_t fastest = 0;
+    double vmax = -1;
+    for (size_t b = 0; b < segments.size(); ++b) {
+      const double v = segments[b].findStationVelocityInGround(s, SegmentCentreStation(b)).norm();
+      if (v > vmax) {
+        vmax = v;
+        fastest = b;
+      }
+    }
     std::snprintf(buf, sizeof buf,
-                  "t=%.6f s: kinetic energy %.3g J exceeds 100 m g L = %.3g J; the trial diverged",
-                  s.getTime(), ke, limit);
+                  "t=%.6f s: kinetic energy %.3g J exceeds 100 m g L = %.3g J (fastest segment %s at "
+                  "%.3g m/s); the trial diverged",
+                  s.getTime(), ke, limit, segment_names[fastest].c_str(), vmax);
     throw DivergenceError(buf);
   }
   if (settings.environment == Environment::kGround) {
@@ -837,7 +860,7 @@ void Simulation::SetJointRate(const std::string& joint, double rate) {
 }
 void Simulation::SetGravityEnabled(bool on) {
   State& s = impl_->MutS(Stage::Instance);
-  impl_->gravity->setMagnitude(s, on ? kGravity : 0.0);
+  impl_->gravity.setMagnitude(s, on ? kGravity : 0.0);
 }
 void Simulation::SetExternalForce(const std::string& segment, const std::array<double, 3>& f) {
   const size_t i = Lookup(impl_->segment_index, segment, "segment");
@@ -959,7 +982,9 @@ std::string Simulation::Describe() const {
   const Impl& m = *impl_;
   std::ostringstream o;
   o << "integrator: " << m.settings.integrator.method << ", accuracy " << m.settings.integrator.accuracy
-    << ", max step " << (m.settings.integrator.max_step_s > 0 ? m.settings.integrator.max_step_s : m.settings.control_step_s)
+    << (m.settings.integrator.fixed_step_s > 0 ? ", fixed step " : ", max step ")
+    << (m.settings.integrator.fixed_step_s > 0 ? m.settings.integrator.fixed_step_s
+        : m.settings.integrator.max_step_s > 0 ? m.settings.integrator.max_step_s : m.settings.control_step_s)
     << " s; control step " << m.settings.control_step_s << " s\n";
   o << "environment: " << EnvironmentName(m.settings.environment) << "\n";
   if (m.settings.environment == Environment::kGround)

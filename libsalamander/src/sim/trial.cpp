@@ -138,6 +138,22 @@ MetricsOptions TrialMetricsOptions(const TrialConfig& c, const ModelParams& mode
   return o;
 }
 
+void TelemetryObserver::OnSample(const Sample& s,
+                                 const std::vector<std::pair<std::string, double>>& tel) {
+  names_.clear();
+  values_.clear();
+  for (const auto& kv : tel) {
+    names_.push_back(kv.first);
+    values_.push_back(kv.second);
+  }
+  writer_->WriteSample(s, names_, values_);
+}
+
+void TelemetryObserver::OnEnd(const Sample& last, const std::string& status, const std::string& diag) {
+  writer_->WriteEnd(last.utime, last.time_s, status, diag);
+  writer_->Close();
+}
+
 TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Controller& controller,
                      const TrialOptions& options) {
   TrialResult r;

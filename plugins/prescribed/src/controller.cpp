@@ -50,6 +50,7 @@ void PrescribedController::Build(const ControllerSetup& setup) {
 
   base_.assign(setup.muscle_names.size(), Drive{});  // unknown muscles stay at 0
   bend_mask_.assign(setup.muscle_names.size(), 0);
+  sidestep_mask_.assign(setup.muscle_names.size(), 0);
 
   // Axial muscles: both sides on Eq. 2, the right half a cycle after the left.
   std::array<double, kNumAxial> phases =
@@ -78,8 +79,9 @@ void PrescribedController::Build(const ControllerSetup& setup) {
       // Limbs folded back against the body at the retraction limit.
       base_[pro] = {Drive::Eq::kConst, 0, c.protractor_offset, 0};
       base_[ret] = {Drive::Eq::kConst, 0, c.swim_retractor, 0};
-      base_[abd] = {Drive::Eq::kConst, 0, c.swim_limb_tonic, 0};
-      base_[add] = {Drive::Eq::kConst, 0, c.swim_limb_tonic, 0};
+      const double tilt = (l < 2 ? c.swim_fore_abduction : c.swim_hind_abduction) / 2;
+      base_[abd] = {Drive::Eq::kConst, 0, std::clamp(c.swim_limb_tonic + tilt, 0.0, 1.0), 0};
+      base_[add] = {Drive::Eq::kConst, 0, std::clamp(c.swim_limb_tonic - tilt, 0.0, 1.0), 0};
       continue;
     }
     const double s = l < 2 ? c.fore_amplitude_scale : c.hind_amplitude_scale;
@@ -96,15 +98,17 @@ void PrescribedController::Build(const ControllerSetup& setup) {
   const bool left = c.turn_direction > 0;
   if (c.sidesteps()) {
     // Fore-limb elbows: the turning side extends in swing (extensor Eq. 2, flexor Eq. 3), the
-    // other side the reverse; both lead their leg's protractor by sidestep_lead.
+    // other side the reverse; both lead their leg's protractor by sidestep_lead. The patterns
+    // ride on knee_tonic (the co-contraction that keeps the elbow stiff).
     for (size_t l = 0; l < 2; ++l) {
       const std::string n = std::string(kLimbs[l]) + "_";
       const bool turning_side = (l == 0) == left;
       const double lag = limb[l] - c.sidestep_lead;
-      const Drive eq2{Drive::Eq::kEp, c.sidestep_amplitude, 0, lag};
-      const Drive eq3{Drive::Eq::kEr, c.sidestep_amplitude, 0, lag};
+      const Drive eq2{Drive::Eq::kEp, c.sidestep_amplitude, c.knee_tonic, lag};
+      const Drive eq3{Drive::Eq::kEr, c.sidestep_amplitude, c.knee_tonic, lag};
       turn_[at(n + "extensor")] = turning_side ? eq2 : eq3;
       turn_[at(n + "flexor")] = turning_side ? eq3 : eq2;
+      sidestep_mask_[at(n + "extensor")] = sidestep_mask_[at(n + "flexor")] = 1;
     }
   }
   if (c.bends()) {
@@ -128,6 +132,14 @@ void PrescribedController::Evaluate(double t, std::vector<double>& act) const {
   const std::vector<Drive>& drives = turning ? turn_ : base_;
   act.resize(drives.size());
   const double ft = config_.frequency_Hz * t;
+  // The turn's strength: 1, or ramped in and out over turn_ramp_s.
+  double strength = 1.0;
+  if (turning && config_.turn_ramp_s > 0) {
+    const double in = (t - config_.turn_start_s) / config_.turn_ramp_s;
+    const double out = (config_.turn_start_s + config_.turn_duration_s - t) / config_.turn_ramp_s;
+    strength = std::clamp(std::min(in, out), 0.0, 1.0);
+  }
+  const double bend = strength * config_.bend_increment;
   // Start-up: w grows 0 -> 1 over [0, onset_s) and ||sin^3|| is scaled by it, so the animal
   // starts from the Eq.-3 ("stance") posture: Eq. 3 muscles at A, Eq. 2 muscles at their offset.
   const double w = config_.onset_s > 0 && t < config_.onset_s ? std::max(0.0, t / config_.onset_s) : 1.0;
@@ -137,9 +149,10 @@ void PrescribedController::Evaluate(double t, std::vector<double>& act) const {
     if (d.eq != Drive::Eq::kConst) {
       const double theta = kTwoPi * Frac(ft - d.lag);
       const double r = w * RectifiedSinCubed(theta, config_.rectify);
-      e += d.eq == Drive::Eq::kEp ? d.amplitude * r : d.amplitude * (1.0 - r);
+      const double amp = turning && sidestep_mask_[i] ? strength * d.amplitude : d.amplitude;
+      e += d.eq == Drive::Eq::kEp ? amp * r : amp * (1.0 - r);
     }
-    if (turning && bend_mask_[i]) e += config_.bend_increment;
+    if (turning && bend_mask_[i]) e += bend;
     if (!std::isfinite(e)) throw std::logic_error("prescribed: non-finite activation");
     act[i] = std::clamp(e, 0.0, 1.0);
   }

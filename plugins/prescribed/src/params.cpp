@@ -104,6 +104,8 @@ PrescribedConfig ParseConfig(const PluginParams& p) {
   c.knee_tonic = Num(p, "knee_tonic");
   c.swim_retractor = Num(p, "swim_retractor");
   c.swim_limb_tonic = Num(p, "swim_limb_tonic");
+  c.swim_fore_abduction = Num(p, "swim_fore_abduction");
+  c.swim_hind_abduction = Num(p, "swim_hind_abduction");
   c.turn_strategy = ParseTurnStrategy(p.Text("turn_strategy"));
   const double dir = Num(p, "turn_direction");
   if (dir != 1.0 && dir != -1.0)
@@ -112,6 +114,7 @@ PrescribedConfig ParseConfig(const PluginParams& p) {
   c.turn_direction = static_cast<int>(dir);
   c.turn_start_s = Num(p, "turn_start_s");
   c.turn_duration_s = Num(p, "turn_duration_s");
+  c.turn_ramp_s = Num(p, "turn_ramp_s");
   c.bend_increment = Num(p, "bend_increment");
   c.bend_joints = ParseBendJoints(p.Text("bend_joints"));
   c.sidestep_amplitude = Num(p, "sidestep_amplitude");

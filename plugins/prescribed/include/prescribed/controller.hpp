@@ -54,7 +54,7 @@ class PrescribedController : public Controller {
 
   PrescribedConfig config_;
   std::vector<Drive> base_, turn_;
-  std::vector<uint8_t> bend_mask_;
+  std::vector<uint8_t> bend_mask_, sidestep_mask_;
   double time_s_ = 0;
 };
 

@@ -44,9 +44,9 @@ inline constexpr salamander_param_decl kPrescribedParams[] = {
      "the stance posture (Eq. 3 muscles at A, Eq. 2 muscles at their offset); 0 = off"},
     {"rectify", SALAMANDER_PARAM_STRING, "", "half", 0, 0,
      "||x|| of Eqs. 2-3: half = max(x, 0) (default), abs = |x|"},
-    {"axial_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.02", 0.0, 1.0,
+    {"axial_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.005", 0.0, 1.0,
      "Eq. 2 amplitude A of the neck and trunk muscles (left and right)"},
-    {"tail_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.02", 0.0, 1.0,
+    {"tail_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.005", 0.0, 1.0,
      "Eq. 2 amplitude A of the tail muscles (tail7..tail0)"},
     {"axial_amplitudes", SALAMANDER_PARAM_LIST, "1", "[]", 0.0, 1.0,
      "14 per-joint amplitudes (neck, trunk4..trunk0, tail7..tail0) replacing the two above; [] = unused"},
@@ -54,21 +54,22 @@ inline constexpr salamander_param_decl kPrescribedParams[] = {
      "tonic activation added to every axial muscle (both sides)"},
     {"axial_phases", SALAMANDER_PARAM_LIST, "cycle", "[]", -10.0, 10.0,
      "14 lags of the left axial muscles (neck..tail0) replacing the gait's table; right = left + 0.5"},
-    {"axial_phase_offset", SALAMANDER_PARAM_DOUBLE, "cycle", "0.0", -1.0, 1.0,
-     "lag added to every axial phase: the body wave's timing relative to the limbs"},
+    {"axial_phase_offset", SALAMANDER_PARAM_DOUBLE, "cycle", "0.5", -1.0, 1.0,
+     "lag added to every axial phase, i.e. the body wave's timing relative to the limbs (0.5: the "
+     "left trunk muscles peak in the middle of the left fore limb's stance)"},
     {"swim_wave_cycles", SALAMANDER_PARAM_DOUBLE, "cycle", "1.0", 0.0, 5.0,
      "swimming table: total lag from the neck to tail0 (constant lag per joint, head leading)"},
     {"walk_hind_lag", SALAMANDER_PARAM_DOUBLE, "cycle", "0.14", 0.0, 0.5,
      "walking table: lag of each hind limb behind the trot pattern (and of trunk0 behind trunk4)"},
     {"limb_phases", SALAMANDER_PARAM_LIST, "cycle", "[]", -10.0, 10.0,
      "4 lags of the protractors (lf, rf, lh, rh) replacing the gait's table; [] = unused"},
-    {"protractor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.1", 0.0, 1.0,
+    {"protractor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.07", 0.0, 1.0,
      "Eq. 2 amplitude of the protractors (swing)"},
-    {"retractor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.1", 0.0, 1.0,
+    {"retractor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.07", 0.0, 1.0,
      "Eq. 3 amplitude of the retractors (stance)"},
-    {"abductor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.2", 0.0, 1.0,
+    {"abductor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.04", 0.0, 1.0,
      "Eq. 2 amplitude of the abductors (lift the foot)"},
-    {"adductor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.2", 0.0, 1.0,
+    {"adductor_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.06", 0.0, 1.0,
      "Eq. 3 amplitude of the adductors (press the foot down)"},
     {"protractor_offset", SALAMANDER_PARAM_DOUBLE, "1", "0.0", 0.0, 1.0,
      "tonic activation added to the protractors"},
@@ -90,19 +91,27 @@ inline constexpr salamander_param_decl kPrescribedParams[] = {
      "swimming: constant retractor activation holding the limbs back (protractors at their offset)"},
     {"swim_limb_tonic", SALAMANDER_PARAM_DOUBLE, "1", "0.2", 0.0, 1.0,
      "swimming: constant abductor and adductor activation"},
+    {"swim_fore_abduction", SALAMANDER_PARAM_DOUBLE, "1", "0.0", -1.0, 1.0,
+     "swimming: fore-limb abductor minus adductor (each swim_limb_tonic +- half of it, clamped): "
+     "> 0 tilts the folded limbs' tips up, < 0 down (hydroplanes trimming the pitch)"},
+    {"swim_hind_abduction", SALAMANDER_PARAM_DOUBLE, "1", "0.0", -1.0, 1.0,
+     "swimming: the same for the hind limbs"},
     {"turn_strategy", SALAMANDER_PARAM_STRING, "", "none", 0, 0,
      "none | bend | sidestep | both"},
     {"turn_direction", SALAMANDER_PARAM_INT, "1", "1", -1.0, 1.0, "+1 turns left, -1 right"},
     {"turn_start_s", SALAMANDER_PARAM_DOUBLE, "s", "1.0", 0.0, 1e6,
      "the turn is stimulated in [turn_start_s, turn_start_s + turn_duration_s)"},
     {"turn_duration_s", SALAMANDER_PARAM_DOUBLE, "s", "3.0", 0.0, 1e6, "length of the turn stimulus"},
-    {"bend_increment", SALAMANDER_PARAM_DOUBLE, "1", "0.02", 0.0, 1.0,
+    {"turn_ramp_s", SALAMANDER_PARAM_DOUBLE, "s", "0.0", 0.0, 1e6,
+     "bend_increment and sidestep_amplitude rise linearly over the first turn_ramp_s of the turn "
+     "window and fall over its last turn_ramp_s (0 = a step)"},
+    {"bend_increment", SALAMANDER_PARAM_DOUBLE, "1", "0.003", 0.0, 1.0,
      "bend: activation added to the turning side's axial muscles (result clamped to [0, 1])"},
     {"bend_joints", SALAMANDER_PARAM_STRING, "", "auto", 0, 0,
      "joints that get bend_increment: trunk (trunk4..trunk0), axial (all 14), auto = trunk on "
      "stepping gaits, axial when swimming"},
-    {"sidestep_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.5", 0.0, 1.0,
-     "sidestep: amplitude of the fore-limb elbow extensor/flexor patterns"},
+    {"sidestep_amplitude", SALAMANDER_PARAM_DOUBLE, "1", "0.05", 0.0, 1.0,
+     "sidestep: amplitude of the fore-limb elbow extensor/flexor patterns (added to knee_tonic)"},
     {"sidestep_lead", SALAMANDER_PARAM_DOUBLE, "cycle", "0.08", 0.0, 0.5,
      "sidestep: the elbow patterns lead their leg's protractor by this much"},
 };
@@ -130,9 +139,11 @@ struct PrescribedConfig {
   double abductor_lead = 0.09;
   double knee_tonic = 0.25;
   double swim_retractor = 0.5, swim_limb_tonic = 0.2;
+  double swim_fore_abduction = 0, swim_hind_abduction = 0;
   TurnStrategy turn_strategy = TurnStrategy::kNone;
   int turn_direction = 1;
   double turn_start_s = 1.0, turn_duration_s = 3.0;
+  double turn_ramp_s = 0;
   double bend_increment = 0;
   BendJoints bend_joints = BendJoints::kAuto;
   double sidestep_amplitude = 0, sidestep_lead = 0.08;

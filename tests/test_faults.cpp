@@ -1,0 +1,116 @@
+// Numerical faults stop a trial with a diagnosis (time, what, which body), status "diverged"
+// (exit 2 in salamander-sim), a trial-end record and a log that is still readable.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <regex>
+#include <string>
+
+#include "salamander/salamander.hpp"
+
+namespace {
+
+using salamander::ModelParams;
+
+ModelParams Model() { return salamander::LoadModelFile(SALAMANDER_SOURCE_DIR "/config/model/salamander.yaml"); }
+
+// Tonic stance, with optional extra activations.
+class Tonic : public salamander::Controller {
+ public:
+  explicit Tonic(std::vector<std::pair<std::string, double>> extra = {}) : extra_(std::move(extra)) {}
+  void Step(const salamander::Sensors&, std::vector<double>& e) override {
+    const auto names = salamander::MuscleNames();
+    for (size_t i = 0; i < names.size(); ++i) {
+      const auto& n = names[i];
+      const bool stance = n.find("abductor") != std::string::npos || n.find("adductor") != std::string::npos ||
+                          n.find("extensor") != std::string::npos || n.find("flexor") != std::string::npos;
+      e[i] = stance ? level_ : 0.0;
+      for (const auto& kv : extra_)
+        if (kv.first == n) e[i] = kv.second;
+    }
+  }
+  double level_ = 0.2;
+
+ private:
+  std::vector<std::pair<std::string, double>> extra_;
+};
+
+struct Outcome {
+  salamander::TrialResult result;
+  salamander::LogContents log;
+};
+
+Outcome RunFault(const ModelParams& model, salamander::Controller& c, const std::string& trial_yaml,
+            const std::string& name) {
+  const std::string log_path = std::string(SALAMANDER_BINARY_DIR) + "/tests/fault_" + name + ".lcmlog";
+  auto cfg = salamander::LoadTrialConfigString(trial_yaml, name + ".yaml");
+  salamander::TelemetryWriter writer("", log_path);
+  salamander::TelemetryObserver obs(&writer);
+  salamander::TrialOptions opt;
+  opt.observers.push_back(&obs);
+  Outcome o;
+  o.result = salamander::RunTrial(cfg, model, c, opt);
+  o.log = salamander::ReadLog(log_path);
+  std::printf("%s: %s — %s\n", name.c_str(), o.result.status.c_str(), o.result.diagnosis.c_str());
+  return o;
+}
+
+void ExpectDiverged(const Outcome& o, const std::string& pattern) {
+  EXPECT_EQ(o.result.status, "diverged");
+  EXPECT_TRUE(std::regex_search(o.result.diagnosis, std::regex(pattern))) << o.result.diagnosis;
+  // The log is readable and ends with the trial end, at the time the trial stopped.
+  EXPECT_EQ(o.log.end_status, "diverged");
+  EXPECT_EQ(o.log.end_diagnosis, o.result.diagnosis);
+  ASSERT_FALSE(o.log.samples.empty());
+  EXPECT_DOUBLE_EQ(o.log.samples.back().time_s, o.result.sim_time_s);
+  EXPECT_LT(o.result.sim_time_s, 1.0);
+}
+
+TEST(Faults, AbsurdMuscleGainRunsAwayInEnergy) {
+  ModelParams m = Model();
+  m.trunk.alpha = 1e3;  // N m per unit activation: ~10^4 times Table 2
+  Tonic c({{"trunk2_left", 1.0}});
+  // Fixed 1 ms steps (no error control to hide behind): the energy runs away.
+  const Outcome o = RunFault(m, c, "trial: {duration_s: 1.0}\nsimulation: {fixed_step_s: 0.001}\n", "gain");
+  ExpectDiverged(o, "^t=[0-9.]+ s: (kinetic energy .* exceeds 100 m g L .*fastest segment [a-z0-9_]+|non-finite state at segment [a-z0-9_]+)");
+}
+
+TEST(Faults, TinyMassStallsTheIntegrator) {
+  ModelParams m = Model();
+  m.segments[0].mass_kg = 1e-13;  // the head: a mode far beyond any step the integrator can take
+  Tonic c;
+  const Outcome o = RunFault(m, c, "trial: {duration_s: 0.2}\n", "tiny_mass");
+  ExpectDiverged(o, "^t=[0-9.]+ s: (integrator stalled|integrator failed|non-finite state at segment|kinetic energy)");
+}
+
+TEST(Faults, HugeStepBlowsUp) {
+  ModelParams m = Model();
+  Tonic c({{"trunk2_left", 0.05}});
+  // A 50 ms control step integrated in one fixed step: far beyond the knee's ~700 rad/s mode.
+  const Outcome o = RunFault(m, c,
+                        "trial: {duration_s: 1.0, control_step_s: 0.05}\n"
+                        "simulation: {fixed_step_s: 0.05}\n"
+                        "telemetry: {period_s: 0.05}\n",
+                        "huge_step");
+  ExpectDiverged(o, "^t=[0-9.]+ s: (non-finite state at segment [a-z0-9_]+|kinetic energy|segment [a-z0-9_]+ sank)");
+}
+
+TEST(Faults, BodySinksThroughTheGround) {
+  ModelParams m = Model();
+  Tonic c;
+  c.level_ = 0.0;  // every muscle off: the legs fold and the trunk falls through the ground
+  const Outcome o = RunFault(m, c, "trial: {duration_s: 1.0}\n", "sink");
+  ExpectDiverged(o, "^t=[0-9.]+ s: segment (head|neck|trunk[0-4]) sank to z = -[0-9.]+ mm \\(limit -1 mm\\)");
+}
+
+TEST(Faults, MalformedAndUnwritableTelemetryFailAtStart) {
+  EXPECT_THROW(salamander::TelemetryWriter("bogus://nowhere", ""), salamander::TelemetryError);
+  try {
+    salamander::TelemetryWriter w("", "/nonexistent-dir/x.lcmlog");
+    FAIL() << "expected a TelemetryError";
+  } catch (const salamander::TelemetryError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/x.lcmlog"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
