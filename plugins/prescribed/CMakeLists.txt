@@ -11,5 +11,3 @@ salamander_strict(salamander_prescribed_core)
 salamander_add_plugin(prescribed SOURCES src/plugin.cpp NAME prescribed)
 target_link_libraries(prescribed PRIVATE salamander_prescribed_core)
 salamander_strict(prescribed)
-# Hidden visibility does not reach std:: template instantiations (libstdc++ gives namespace std
-# default visibility); the version script makes everything but the entry point local.

@@ -10,5 +10,3 @@ salamander_strict(salamander_tonic_core)
 salamander_add_plugin(tonic SOURCES src/plugin.cpp NAME tonic)
 target_link_libraries(tonic PRIVATE salamander_tonic_core)
 salamander_strict(tonic)
-# Hidden visibility does not reach std:: template instantiations (libstdc++ gives namespace std
-# default visibility); the version script makes everything but the entry point local.

@@ -28,12 +28,6 @@ inline double RectifiedSinCubed(double theta, Rectify mode) {
   return mode == Rectify::kHalf ? (c > 0 ? c : 0.0) : std::fabs(c);
 }
 
-/// The cycle mean of ||sin^3||: 2 / (3 pi) half-wave, 4 / (3 pi) with |x|.
-inline double MeanRectifiedSinCubed(Rectify mode) {
-  constexpr double kHalf = 0.21220659078919378103;  // 2 / (3 pi)
-  return mode == Rectify::kHalf ? kHalf : 2 * kHalf;
-}
-
 /// Eq. 2: A ||sin^3(theta)||.
 inline double PatternEp(double amplitude, double theta, Rectify mode = Rectify::kHalf) {
   return amplitude * RectifiedSinCubed(theta, mode);

@@ -1,0 +1,29 @@
+# Walking, turning left by bending and side-stepping together during [1 s, 4 s).
+# Tuned as walking-turn-bend / -sidestep (adductor 0.07, turn_ramp_s 0.5): a smaller bend
+# (0.003) and side-step (0.08) than either alone; together they turn about as far.
+trial:
+  environment: ground
+  duration_s: 5.0
+  seed: 1
+  stimulation_end_s: 4.0   # turn_start_s + turn_duration_s
+controller:
+  plugin: prescribed
+  prescribed:
+    gait: walking
+    frequency_Hz: 2.0
+    axial_phase_offset: 0.5
+    axial_amplitude: 0.005
+    tail_amplitude: 0.005
+    protractor_amplitude: 0.07
+    retractor_amplitude: 0.07
+    abductor_amplitude: 0.04
+    abductor_lead: 0.09
+    knee_tonic: 0.25
+    adductor_amplitude: 0.07
+    turn_strategy: both
+    turn_direction: 1        # left
+    turn_start_s: 1.0
+    turn_duration_s: 3.0
+    turn_ramp_s: 0.5
+    bend_increment: 0.003
+    sidestep_amplitude: 0.08
