@@ -7,7 +7,7 @@
 #  - swim_hind_abduction 0.8: the hind limbs' tips tilted up act as hydroplanes. The model's
 #    water has no righting moment (buoyancy cancels gravity at each segment centre) and the
 #    tail slants down, so the thrust pitches the nose down; at >= 4 Hz the body still pitches
-#    past 45 deg after 4-5 s (it keeps going forward, but is not upright); without the tilt it
+#    past 45 deg after 3.5-5 s (it keeps going forward, but is not upright); without the tilt it
 #    did so about 1 s earlier.
 trial:
   environment: water

@@ -1,6 +1,7 @@
 # Trotting, turning left by bending and side-stepping together during [1 s, 4 s).
 # Tuned: trotting.yaml's pattern, bend 0.002 with side-step 0.04 (bend 0.001 + side-step 0.03
-# turned 18 deg). The bend alone turns the trot's path right (trotting-turn-bend.yaml).
+# turned 18 deg). Seeds 1, 2, 3 (salamander-sim): +33, +32, +38 deg, upright; the straight trot
+# heads -5, +11, -2 deg.
 trial:
   environment: ground
   duration_s: 5.0

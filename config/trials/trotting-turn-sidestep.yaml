@@ -1,7 +1,8 @@
 # Trotting, turning left by side-stepping with the fore-limb elbows during [1 s, 4 s).
 # Target: heading >= 10 deg left at the end of stimulation.
 # Tuned: trotting.yaml's pattern, sidestep_amplitude 0.04 (0.03 turned 30 deg, 0.08 put the
-# head on the ground after 2 s).
+# head on the ground after 2 s). Seeds 1, 2, 3 (salamander-sim): +37, +36, +37 deg, upright;
+# the straight trot heads -5, +11, -2 deg.
 trial:
   environment: ground
   duration_s: 5.0

@@ -1,12 +1,12 @@
 # Walking, turning left by bending: bend_increment on the left trunk muscles (trunk4..trunk0)
 # during [1 s, 4 s). Target: heading >= 10 deg left at the end of stimulation, upright.
-# Tuned: walking.yaml's pattern turned only +5..+8 deg with bends of 0.003-0.004, and bends of
-# 0.005 put the head on the ground with adductors of 0.065-0.07; so a stronger adductor (0.075
-# on all limbs instead of 0.06, fore x1.1) for head clearance, turn_ramp_s 0.5 (the increment
-# ramps in and out; a step at 1 s put the head down) and bend_increment 0.005 (~5 deg per
-# trunk joint; 0.0055-0.006 gave +5..+8 deg, with no clear trend: the stepping is chaotic).
-# RESULT: +9.9 deg, just short of the 10 deg target; the same trial without the turn heads
-# -1.4 deg, so the bend turns the path +11.3 deg left of the straight walk.
+# Tuned (with salamander-sim): walking.yaml's pattern turned only +5..+8 deg with bends of
+# 0.003-0.004, and larger bends put the head on the ground with adductors of 0.065-0.07; so a
+# stronger adductor (0.075 on all limbs instead of 0.06, fore x1.1) for head clearance,
+# turn_ramp_s 0.5 (the increment ramps in and out; a step at 1 s put the head down) and
+# bend_increment 0.006 (~6 deg per trunk joint). The stepping is chaotic: with seeds 1, 2, 3
+# this file turns +28, +17 and +2 deg (all upright); 0.004, 0.005 and 0.0065 gave +3, +7 and
+# +16 deg with seed 1. The same trial without the turn heads -2.7 deg.
 trial:
   environment: ground
   duration_s: 5.0
@@ -31,4 +31,4 @@ controller:
     turn_start_s: 1.0
     turn_duration_s: 3.0
     turn_ramp_s: 0.5
-    bend_increment: 0.005
+    bend_increment: 0.006

@@ -1,6 +1,8 @@
 # Walking, turning left by bending and side-stepping together during [1 s, 4 s).
-# Tuned as walking-turn-bend / -sidestep (adductor 0.07, turn_ramp_s 0.5): a smaller bend
-# (0.003) and side-step (0.08) than either alone; together they turn about as far.
+# Tuned (with salamander-sim) as walking-turn-sidestep (adductor 0.07, turn_ramp_s 0.5,
+# sidestep_amplitude 0.15) plus a small bend, 0.002 (bend 0.003 with side-step 0.08 turned
+# +7 deg and put the head on the ground with seed 2). Seeds 1, 2, 3: +22, +24, +26 deg (seed 3
+# touched the ground once). The same trial without the turn heads -9.8 deg.
 trial:
   environment: ground
   duration_s: 5.0
@@ -25,5 +27,5 @@ controller:
     turn_start_s: 1.0
     turn_duration_s: 3.0
     turn_ramp_s: 0.5
-    bend_increment: 0.003
-    sidestep_amplitude: 0.08
+    bend_increment: 0.002
+    sidestep_amplitude: 0.15

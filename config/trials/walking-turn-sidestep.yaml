@@ -2,9 +2,9 @@
 # extensor on Eq. 2 / flexor on Eq. 3, right elbow the reverse, 0.08 cycle ahead of the leg's
 # protractor, on top of knee_tonic. Target: heading >= 10 deg left at the end of stimulation.
 # Tuned: walking.yaml's pattern with adductor 0.07 (all limbs) for head clearance;
-# sidestep_amplitude 0.15 (0.03-0.05 turned < 2 deg, 0.1 about -5 deg against the straight
-# walk's -10 deg drift); turn_ramp_s 0.5 (switching the elbows at full amplitude at 1 s put the
-# head on the ground within 0.1 s).
+# sidestep_amplitude 0.15 (0.03-0.05 turned < 2 deg, 0.1 about -5 deg; the same trial without
+# the turn heads -9.8 deg); turn_ramp_s 0.5 (switching the elbows at full amplitude at 1 s put the
+# head on the ground within 0.1 s). Seeds 1, 2, 3 (salamander-sim): +20, +19, +11 deg, upright.
 trial:
   environment: ground
   duration_s: 5.0

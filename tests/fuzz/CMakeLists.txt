@@ -3,7 +3,8 @@
 set(SALAMANDER_SRC ${PROJECT_SOURCE_DIR}/libsalamander/src/core)
 add_library(salamander_config_fuzzlib STATIC
   ${SALAMANDER_SRC}/config.cpp ${SALAMANDER_SRC}/model.cpp ${SALAMANDER_SRC}/trial_config.cpp)
-target_include_directories(salamander_config_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/libsalamander/include)
+target_include_directories(salamander_config_fuzzlib PUBLIC ${PROJECT_SOURCE_DIR}/libsalamander/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/libsalamander/src)
 target_link_libraries(salamander_config_fuzzlib PUBLIC yaml-cpp ${CMAKE_DL_LIBS})
 target_compile_definitions(salamander_config_fuzzlib PRIVATE
   SALAMANDER_VERSION="${PROJECT_VERSION}" SALAMANDER_BUILD_LIB_DIR="" SALAMANDER_SOURCE_CONFIG_DIR=""

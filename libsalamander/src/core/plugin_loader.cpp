@@ -12,27 +12,14 @@
 
 #include "salamander/plugin_api.h"
 
+#include "core/paths.hpp"
+
 namespace salamander {
+using internal::Dirname;
+using internal::IsFile;
+using internal::ThisLibrary;
 namespace {
 
-bool IsFile(const std::string& p) {
-  struct stat st;
-  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
-std::string Dirname(const std::string& p) {
-  auto s = p.rfind('/');
-  return s == std::string::npos ? "." : p.substr(0, s);
-}
-// The file this library was loaded from (libsalamander.so or an executable).
-std::string ThisLibrary() {
-  Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&ThisLibrary), &info) && info.dli_fname) {
-    char buf[4096];
-    if (realpath(info.dli_fname, buf)) return buf;
-    return info.dli_fname;
-  }
-  return "";
-}
 std::string Join(const std::vector<std::string>& v, const char* sep = ", ") {
   std::string s;
   for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];

@@ -13,7 +13,12 @@
 #define SALAMANDER_SOURCE_CONFIG_DIR ""
 #endif
 
+#include "core/paths.hpp"
+
 namespace salamander {
+using internal::Dirname;
+using internal::IsFile;
+using internal::ThisLibrary;
 
 Environment ParseEnvironment(const std::string& name) {
   if (name == "ground") return Environment::kGround;
@@ -24,23 +29,6 @@ const char* EnvironmentName(Environment e) { return e == Environment::kGround ? 
 
 namespace {
 
-bool IsFile(const std::string& p) {
-  struct stat st;
-  return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
-std::string Dirname(const std::string& p) {
-  auto s = p.rfind('/');
-  return s == std::string::npos ? "." : p.substr(0, s);
-}
-std::string ThisLibrary() {
-  Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&ThisLibrary), &info) && info.dli_fname) {
-    char buf[4096];
-    if (realpath(info.dli_fname, buf)) return buf;
-    return info.dli_fname;
-  }
-  return "";
-}
 
 TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector<std::string>& sets) {
   for (size_t i = 0; i < sets.size(); ++i) {
