@@ -121,16 +121,14 @@ std::string TurnName(const ::testing::TestParamInfo<const char*>& i) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, Turning,
-                         ::testing::Values("walking-turn-sidestep", "trotting-turn-sidestep", "trotting-turn-both"),
+                         ::testing::Values("walking-turn-bend", "walking-turn-sidestep", "walking-turn-both",
+                                           "trotting-turn-bend", "trotting-turn-sidestep", "trotting-turn-both"),
                          TurnName);
 
-// Known shortfalls, kept visible (ctest lists them as disabled) until their configs are tuned:
-// measured 2026-12-12: walking-turn-bend +6.5 deg, walking-turn-both +6.7 deg (goal >= 10),
-// trotting-turn-bend -23.0 deg (turns the wrong way), swimming-turn +35.4 deg but rolls over
-// (not upright). Run them with --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(DISABLED_Shortfalls, Turning,
-                         ::testing::Values("walking-turn-bend", "walking-turn-both", "trotting-turn-bend",
-                                           "swimming-turn"),
-                         TurnName);
+// A known shortfall, kept visible (ctest lists it as disabled) until its config is tuned:
+// measured 2026-12-12: swimming-turn turns +35 deg but pitches/rolls past 45 deg (not upright):
+// the model's water has no righting moment (buoyancy at each segment's centre of mass).
+// Run it with --gtest_also_run_disabled_tests.
+INSTANTIATE_TEST_SUITE_P(DISABLED_Shortfalls, Turning, ::testing::Values("swimming-turn"), TurnName);
 
 }  // namespace
