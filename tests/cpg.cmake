@@ -14,6 +14,6 @@ if(TARGET salamander_cpg_core AND TARGET cpg)
 
   add_test(NAME cpg_plugin_exports
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DPLUGIN=$<TARGET_FILE:cpg>
-            -P ${PROJECT_SOURCE_DIR}/plugins/cpg/cmake/check_exports.cmake)
+            -P ${PROJECT_SOURCE_DIR}/cmake/check_plugin_exports.cmake)
   set_tests_properties(cpg_plugin_exports PROPERTIES LABELS cpg TIMEOUT 60)
 endif()

@@ -19,7 +19,7 @@ if(TARGET salamander_prescribed_core AND TARGET prescribed AND TARGET salamander
   foreach(_p prescribed tonic)
     add_test(NAME ${_p}_plugin_exports
       COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DPLUGIN=$<TARGET_FILE:${_p}>
-              -P ${PROJECT_SOURCE_DIR}/plugins/prescribed/cmake/check_exports.cmake)
+              -P ${PROJECT_SOURCE_DIR}/cmake/check_plugin_exports.cmake)
     set_tests_properties(${_p}_plugin_exports PROPERTIES LABELS prescribed TIMEOUT 60)
   endforeach()
 endif()
