@@ -3,6 +3,8 @@
 // controller through the trial runner (status controller_failed, samples kept) and through
 // salamander-sim (exit 2, the --log still readable).
 #include <gtest/gtest.h>
+
+#include "sim_runner.hpp"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -336,36 +338,10 @@ TEST(PluginTrial, FailingStepStopsTheTrialKeepingTheSamples) {
 
 // --- through salamander-sim -------------------------------------------------------------------
 
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
-struct RunResult {
-  int rc = -1;
-  std::string out;  // stdout and stderr
-};
-
-RunResult Sim(const std::string& args) {
-  const std::string cmd = "env -u SALAMANDER_PLUGIN_PATH -u SALAMANDER_CONFIG_PATH " +
-                          Quote(SALAMANDER_SIM_EXE) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) {
-    ADD_FAILURE() << "cannot run " << cmd;
-    return r;
-  }
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-std::string WorkFile(const std::string& name) {
-  std::filesystem::create_directories(SALAMANDER_TEST_WORK_DIR);
-  const std::string p = std::string(SALAMANDER_TEST_WORK_DIR) + "/" + name;
-  std::filesystem::remove(p);
-  return p;
-}
+using salamander::testing_util::Quote;
+using salamander::testing_util::RunResult;
+using salamander::testing_util::Sim;
+using salamander::testing_util::WorkFile;
 
 TEST(PluginSim, FailingControllerExits2AndTheLogStaysReadable) {
   const std::string log = WorkFile("controller_failed.lcmlog");

@@ -3,6 +3,8 @@
 // DESIGN 10b), --print-config, --summary-json and its stable keys, determinism, and
 // snapshot/resume against the uninterrupted run. Simulated time in total: about 2.5 s.
 #include <gtest/gtest.h>
+
+#include "sim_runner.hpp"
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -48,36 +50,10 @@ bool Contains(const std::string& s, const std::string& part) { return s.find(par
   EXPECT_TRUE(Contains((haystack), (needle))) << "expected to find\n  " << (needle)        \
                                               << "\nin\n  " << (haystack)
 
-std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
-struct RunResult {
-  int rc = -1;
-  std::string out;  // stdout and stderr
-};
-
-RunResult Sim(const std::string& args) {
-  const std::string cmd = "env -u SALAMANDER_PLUGIN_PATH -u SALAMANDER_CONFIG_PATH " +
-                          Quote(SALAMANDER_SIM_EXE) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) {
-    ADD_FAILURE() << "cannot run " << cmd;
-    return r;
-  }
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-std::string WorkFile(const std::string& name) {
-  std::filesystem::create_directories(SALAMANDER_TEST_WORK_DIR);
-  const std::string p = std::string(SALAMANDER_TEST_WORK_DIR) + "/" + name;
-  std::filesystem::remove(p);
-  return p;
-}
+using salamander::testing_util::Quote;
+using salamander::testing_util::RunResult;
+using salamander::testing_util::Sim;
+using salamander::testing_util::WorkFile;
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
@@ -575,6 +551,16 @@ TEST(SnapshotResume, RejectsAnotherConfig) {
   r = Sim("--config standing --duration 0.04 --quiet --resume " + Quote(bogus));
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_CONTAINS(r.out, "is not a salamander snapshot");
+}
+
+// Same config and seed: the --log files are identical byte for byte (DESIGN 10b).
+TEST(SimCli, SameSeedGivesBitIdenticalLogFiles) {
+  const std::string a = WorkFile("same_a.lcmlog"), b = WorkFile("same_b.lcmlog");
+  ASSERT_EQ(Sim("--config standing --duration 0.3 --quiet --log " + Quote(a)).rc, 0);
+  ASSERT_EQ(Sim("--config standing --duration 0.3 --quiet --log " + Quote(b)).rc, 0);
+  const std::string ta = ReadText(a), tb = ReadText(b);
+  EXPECT_GT(ta.size(), 10000u);
+  EXPECT_TRUE(ta == tb) << "logs of the same trial differ (" << ta.size() << " vs " << tb.size() << " bytes)";
 }
 
 }  // namespace
