@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every system dependency of libsalamander from Debian's packages.
-# Idempotent and non-interactive; safe to run on every build.
+# Idempotent and non-interactive; safe to run on every build. Then makes (or checks) the Python
+# venv of the figures and Python tests, at ${SALAMANDER_VENV:-$HOME/.local/share/salamander/venv}.
 set -euo pipefail
 
 PKGS=(
@@ -23,13 +24,35 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PKGS[@]} packages present"
-  exit 0
+else
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "setup: done"
+# The Python venv of salamander-plot and the Python tests (docs/figures.md): Debian's python3
+# with --system-site-packages (python3-numpy, python3-matplotlib) plus PyPI's `lcm` wheel (Debian
+# has no python3-lcm). Made as the calling user, not with sudo. The build finds it through the
+# CMake cache variable SALAMANDER_PLOT_PYTHON (default: this venv's bin/python).
+VENV=${SALAMANDER_VENV:-$HOME/.local/share/salamander/venv}
+if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c 'import numpy' 2>/dev/null; then
+  if [ -e "$VENV" ] && [ ! -f "$VENV/pyvenv.cfg" ] && [ -n "$(ls -A "$VENV" 2>/dev/null)" ]; then
+    echo "setup: $VENV exists and is not a Python venv; set SALAMANDER_VENV to another folder" >&2
+    exit 1
+  fi
+  echo "setup: creating the Python venv $VENV"
+  mkdir -p "$(dirname "$VENV")"
+  /usr/bin/python3 -m venv --clear --system-site-packages "$VENV"
+fi
+if "$VENV/bin/python" -c 'import lcm, sys; sys.exit(0 if hasattr(lcm, "EventLog") else 1)' 2>/dev/null; then
+  echo "setup: Python venv $VENV has lcm"
+else
+  echo "setup: pip install lcm into $VENV"
+  "$VENV/bin/python" -m pip install --disable-pip-version-check -q --retries 2 --timeout 30 lcm
+fi
+"$VENV/bin/python" -c 'import numpy, matplotlib, lcm; lcm.EventLog' ||
+  { echo "setup: $VENV/bin/python cannot import numpy, matplotlib and lcm" >&2; exit 1; }
+echo "setup: done (Python venv: $VENV)"

@@ -1,9 +1,11 @@
 # salamander-plot tests (docs/figures.md), label "figures". tests/plot/test_plot.py runs a trial
-# to a log with salamander-sim, draws the figures with the build-tree salamander-plot
-# (${SALAMANDER_PLOT_EXECUTABLE}, configured by tools/plot.cmake) and checks the PNGs,
-# figures.json and the footfall stance fractions against values it computes from the log.
-# The checker runs in the tool's interpreter with the build-tree package on PYTHONPATH; the tool
-# runs without PYTHONPATH, so it must find the package relative to itself.
+# to a log with salamander-sim (or writes a synthetic log of known content with
+# tests/plot/make_synthetic_log.py), draws the figures with the build-tree salamander-plot
+# (${SALAMANDER_PLOT_EXECUTABLE}, configured by tools/plot.cmake) and checks the PNGs, the data
+# files beside them, figures.json, and that the footfall numbers are salamander-analyze's.
+# The checker runs in the tool's interpreter (SALAMANDER_PLOT_PYTHON, the venv of
+# scripts/setup.sh with the lcm wheel; configure fails without it) with the build-tree package
+# on PYTHONPATH; the tool runs without PYTHONPATH, so it must find the package relative to itself.
 separate_arguments(_sal_plot_py UNIX_COMMAND "${SALAMANDER_PLOT_PYTHON}")
 set(_sal_plot_test ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_plot.py)
 set(_sal_plot_work ${CMAKE_CURRENT_BINARY_DIR}/plot_out)
@@ -33,6 +35,16 @@ endforeach()
 
 add_test(NAME plot_bad_input
   COMMAND ${_sal_plot_py} ${_sal_plot_test} bad-input
-          --plot ${SALAMANDER_PLOT_EXECUTABLE} --work ${_sal_plot_work}/bad_input)
+          --plot ${SALAMANDER_PLOT_EXECUTABLE} --analyze $<TARGET_FILE:salamander-analyze>
+          --work ${_sal_plot_work}/bad_input)
 set_tests_properties(plot_bad_input PROPERTIES
   LABELS figures TIMEOUT 120 ENVIRONMENT "${_sal_plot_env}")
+
+# plot_synthetic: a log of known content (every foot down 75 % of each 0.5 s cycle, the head
+# travelling 0.1 m in a straight line) through salamander-analyze --json and salamander-plot.
+add_test(NAME plot_synthetic
+  COMMAND ${_sal_plot_py} ${_sal_plot_test} synthetic
+          --plot ${SALAMANDER_PLOT_EXECUTABLE} --analyze $<TARGET_FILE:salamander-analyze>
+          --work ${_sal_plot_work}/synthetic)
+set_tests_properties(plot_synthetic PROPERTIES
+  LABELS figures TIMEOUT 300 ENVIRONMENT "${_sal_plot_env}")

@@ -177,11 +177,34 @@ class JsonChecker {
     if (p_ >= s_.size()) return false;
     const char c = s_[p_];
     if (c == '{') return Object(nullptr);
+    if (c == '[') return Array();
     if (c == '"') return String(nullptr);
     if (c == 't') return Lit("true");
     if (c == 'f') return Lit("false");
     if (c == 'n') return Lit("null");
     return Number();
+  }
+  bool Array() {
+    ++p_;  // '['
+    Ws();
+    if (p_ < s_.size() && s_[p_] == ']') {
+      ++p_;
+      return true;
+    }
+    while (true) {
+      if (!Value()) return false;
+      Ws();
+      if (p_ >= s_.size()) return false;
+      if (s_[p_] == ',') {
+        ++p_;
+        continue;
+      }
+      if (s_[p_] == ']') {
+        ++p_;
+        return true;
+      }
+      return false;
+    }
   }
   bool Object(std::vector<std::string>* keys) {
     if (p_ >= s_.size() || s_[p_] != '{') return false;
@@ -290,6 +313,87 @@ TEST(Metrics, FootAlwaysDownHasNoStanceDuration) {
   EXPECT_TRUE(std::isnan(m.swing_s[1]));
   EXPECT_NEAR(m.stance_s[2], 0.25, 1e-9);
   EXPECT_NEAR(m.swing_s[3], 0.25, 1e-9);
+}
+
+// Every complete stance and swing phase, from a foot-down sequence with known run lengths.
+// dt = 1/64 s (times and their differences are exact doubles), T = 0.5 s, t = 0..4 s, so the
+// window is [1, 4) s = samples 64..255.
+//   lf: runs of (down 10, up 6, down 12, up 4) samples, repeated from sample 0 (32 = one cycle).
+//       The down run [64, 74) holds the first window sample and the up run [252, 256) the last:
+//       both are excluded. Left: stance [80,92) then, per cycle p = 96, 128, ..., 224,
+//       [p, p+10) and [p+16, p+28); swing [74,80), [92,96), then [p+10,p+16), [p+28,p+32)
+//       for every p but the last cycle's up run.
+//   rf: always down, rh: always up (one run each: no complete phase).
+//   lh: down 20, up 12, from sample 5: stance [69+32j, 89+32j) for j = 0..5, swing
+//       [89+32j, 101+32j) for j = 0..4 (the up run from 249 holds the last window sample).
+TEST(Metrics, PerPhaseStanceAndSwingDurations) {
+  constexpr double dt = 1.0 / 64;
+  const std::array<std::pair<int, int>, 4> lf_runs = {{{1, 10}, {0, 6}, {1, 12}, {0, 4}}};
+  const auto lf_down = [&](int i) {
+    int ph = i % 32;
+    for (const auto& [down, n] : lf_runs) {
+      if (ph < n) return down;
+      ph -= n;
+    }
+    return 0;
+  };
+  const std::vector<Sample> s = MakeTrial(dt, 257, [&](Sample& x, int i, double t) {
+    x.com_m = {0.05 * t, 0, 0.01};
+    x.foot_down = {static_cast<uint8_t>(lf_down(i)), 1,
+                   static_cast<uint8_t>((((i - 5) % 32) + 32) % 32 < 20 ? 1 : 0), 0};
+  });
+  const Metrics m = ComputeMetrics(s, WalkOptions());
+  ASSERT_DOUBLE_EQ(m.window_start_s, 1.0);
+  ASSERT_DOUBLE_EQ(m.window_end_s, 4.0);
+
+  std::vector<double> stance = {12 * dt}, stance_at = {80 * dt};
+  std::vector<double> swing = {6 * dt, 4 * dt}, swing_at = {74 * dt, 92 * dt};
+  for (int p = 96; p <= 224; p += 32) {
+    stance.insert(stance.end(), {10 * dt, 12 * dt});
+    stance_at.insert(stance_at.end(), {p * dt, (p + 16) * dt});
+    swing.push_back(6 * dt);
+    swing_at.push_back((p + 10) * dt);
+    if (p < 224) {
+      swing.push_back(4 * dt);
+      swing_at.push_back((p + 28) * dt);
+    }
+  }
+  ASSERT_EQ(stance.size(), 11u);
+  ASSERT_EQ(swing.size(), 11u);
+  EXPECT_EQ(m.stance_durations_s[0], stance);  // exact: dt is a power of two
+  EXPECT_EQ(m.stance_starts_s[0], stance_at);
+  EXPECT_EQ(m.swing_durations_s[0], swing);
+  EXPECT_EQ(m.swing_starts_s[0], swing_at);
+  EXPECT_DOUBLE_EQ(m.stance_s[0], (12 + 5 * 22) * dt / 11);
+  EXPECT_DOUBLE_EQ(m.swing_s[0], (6 + 4 + 4 * 10 + 6) * dt / 11);
+
+  for (int k : {1, 3}) {  // a foot that never changes has no complete phase
+    EXPECT_TRUE(m.stance_durations_s[k].empty()) << k;
+    EXPECT_TRUE(m.swing_durations_s[k].empty()) << k;
+    EXPECT_TRUE(std::isnan(m.stance_s[k])) << k;
+  }
+
+  EXPECT_EQ(m.stance_durations_s[2], std::vector<double>(6, 20 * dt));
+  EXPECT_EQ(m.swing_durations_s[2], std::vector<double>(5, 12 * dt));
+  for (size_t j = 0; j < 6; ++j) EXPECT_EQ(m.stance_starts_s[2][j], (69 + 32.0 * j) * dt) << j;
+  for (size_t j = 0; j < 5; ++j) EXPECT_EQ(m.swing_starts_s[2][j], (89 + 32.0 * j) * dt) << j;
+  EXPECT_EQ(m.stance_s[2], 20 * dt);
+  EXPECT_EQ(m.swing_s[2], 12 * dt);
+
+  // The JSON lists them, in time order, at full precision; a foot with none gives [].
+  const std::string json = MetricsToJson(m, 4.0, "ok", 1.0);
+  std::vector<std::string> keys;
+  ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
+  EXPECT_NE(json.find("\"stance_durations_s\": {\"lf\": [0.1875, 0.15625, 0.1875, "),
+            std::string::npos) << json;
+  EXPECT_NE(json.find("\"swing_durations_s\": {\"lf\": [0.09375, 0.0625, 0.09375, "),
+            std::string::npos) << json;
+  EXPECT_NE(json.find("\"stance_starts_s\": {\"lf\": [1.25, 1.5, 1.75, 2, "), std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"rf\": [], \"lh\": [0.3125, 0.3125, 0.3125, 0.3125, 0.3125, 0.3125], "
+                      "\"rh\": []}"),
+            std::string::npos)
+      << json;
 }
 
 TEST(Metrics, ForwardNeedsATenthBodyLengthPerSecond) {
@@ -417,6 +521,11 @@ TEST(Metrics, WaterHasNoGaitAndJsonNulls) {
   const std::string json = MetricsToJson(m, 5.0, "ok", 1.5);
   EXPECT_EQ(JsonField(json, "duty_factor"), "null");
   EXPECT_EQ(JsonField(json, "support_fraction"), "null");
+  for (const char* k : {"stance_s", "swing_s", "stance_durations_s", "swing_durations_s",
+                        "stance_starts_s", "swing_starts_s"}) {
+    EXPECT_EQ(JsonField(json, k), "null") << k;
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(m.stance_durations_s[k].empty());
   std::vector<std::string> keys;
   EXPECT_TRUE(JsonChecker(json).Parse(keys)) << json;
 }
@@ -548,7 +657,8 @@ TEST(Metrics, JsonHasTheStableKeysAndIsValid) {
   const std::vector<std::string> expected = {
       "status",           "sim_time_s",     "distance_m",       "speed_m_s",
       "speed_bl_s",       "heading_change_deg", "duty_factor",  "support_fraction",
-      "stance_s",         "swing_s",
+      "stance_s",         "swing_s",        "stance_durations_s", "swing_durations_s",
+      "stance_starts_s",  "swing_starts_s",
       "upright",          "forward",        "cost_of_transport", "muscle_work_J",
       "real_time_factor", "window_start_s", "window_end_s"};
   EXPECT_EQ(keys, expected);
@@ -581,7 +691,7 @@ TEST(Metrics, JsonWritesNonFiniteAsNullAndEscapes) {
                                          "failed: \"nan\"\\ at\n\tstep\x01", 1.0);
   std::vector<std::string> keys;
   ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
-  EXPECT_EQ(keys.size(), 17u);
+  EXPECT_EQ(keys.size(), 21u);
   for (const char* k : {"sim_time_s", "distance_m", "speed_m_s", "speed_bl_s",
                         "heading_change_deg", "cost_of_transport", "muscle_work_J"}) {
     EXPECT_EQ(JsonField(json, k), "null") << k;

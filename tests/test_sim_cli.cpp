@@ -65,14 +65,15 @@ void WriteText(const std::string& path, const std::string& text) {
   out << text;
 }
 
-// --- a small JSON reader (objects, strings, numbers, booleans, null) ---------------------------
+// --- a small JSON reader (objects, arrays, strings, numbers, booleans, null) --------------------
 
 struct Json {
-  enum Type { kNull, kBool, kNumber, kString, kObject } type = kNull;
+  enum Type { kNull, kBool, kNumber, kString, kObject, kArray } type = kNull;
   bool b = false;
   double num = 0;
   std::string str;
   std::map<std::string, Json> obj;
+  std::vector<Json> arr;
   const Json& operator[](const std::string& k) const {
     static const Json missing;
     auto it = obj.find(k);
@@ -134,6 +135,25 @@ class JsonParser {
           continue;
         }
         Expect('}');
+        return j;
+      }
+    }
+    if (c == '[') {
+      j.type = Json::kArray;
+      ++i_;
+      Ws();
+      if (i_ < s_.size() && s_[i_] == ']') {
+        ++i_;
+        return j;
+      }
+      for (;;) {
+        j.arr.push_back(Value());
+        Ws();
+        if (i_ < s_.size() && s_[i_] == ',') {
+          ++i_;
+          continue;
+        }
+        Expect(']');
         return j;
       }
     }
@@ -372,6 +392,12 @@ void ExpectStableKeys(const Json& j) {
     sum += j["support_fraction"][n].num;
   }
   EXPECT_NEAR(sum, 1.0, 1e-9);
+  for (const char* k : {"stance_durations_s", "swing_durations_s", "stance_starts_s",
+                        "swing_starts_s"}) {
+    ASSERT_EQ(j[k].type, Json::kObject) << k;
+    EXPECT_EQ(j[k].obj.size(), 4u) << k;
+    for (const char* limb : {"lf", "rf", "lh", "rh"}) EXPECT_EQ(j[k][limb].type, Json::kArray) << k;
+  }
 }
 
 TEST(SimCli, SummaryJsonStableKeysDeterministicSeedsDiffer) {

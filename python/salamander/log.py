@@ -17,8 +17,11 @@ Example::
     log.foot_down         # (N, 4) bool, limbs lf, rf, lh, rh
     log.end_status        # "ok", "diverged", "controller_failed", "interrupted" or "" (no end)
 
-Events are read with the ``lcm`` module (PyPI wheel ``lcm``) when importable; otherwise with
-a small built-in reader of the LCM log format, so only numpy is required.
+Events are read with ``lcm.EventLog`` of the ``lcm`` module (PyPI wheel ``lcm``, installed in
+the venv that scripts/setup.sh makes) when it is importable. Otherwise, as a documented
+fallback, a small built-in reader of the LCM log format is used, so that only numpy is
+required. ``log.reader`` says which one read the file: ``"lcm"`` (lcm.EventLog) or
+``"python"`` (built-in). ``read(path, backend="lcm")`` insists on the wheel.
 """
 import math
 import struct
@@ -33,7 +36,7 @@ from .trial_end_t import trial_end_t
 from .trial_record_t import trial_record_t
 
 __all__ = ["read", "TelemetryLog", "LogError", "LIMB_NAMES", "END_STATUSES", "CHANNELS",
-           "DEFAULT_PREFIX"]
+           "DEFAULT_PREFIX", "READERS", "lcm_available"]
 
 DEFAULT_PREFIX = "SAL_"
 #: Order of the four feet in every (N, 4, ...) array.
@@ -49,6 +52,9 @@ CHANNELS = {
     "TRIAL_RECORD": trial_record_t,
     "TRIAL_END": trial_end_t,
 }
+
+#: The event readers: "lcm" reads with lcm.EventLog (PyPI wheel), "python" with the built-in one.
+READERS = ("lcm", "python")
 
 _RECORD_FIELDS = ("config_text", "config_hash", "controller_name", "controller_path",
                   "controller_version", "seed", "library_version", "model_summary",
@@ -76,11 +82,14 @@ class TelemetryLog:
     joint_names, muscle_names, record_utime.
 
     End: end_status ("" if no TRIAL_END), end_diagnosis, end_time_s (NaN if absent), end_utime.
-    Also channel_counts (events per channel, every channel of the file), path, prefix.
+    Also channel_counts (events per channel, every channel of the file), path, prefix, and
+    reader: "lcm" if the events were read with lcm.EventLog (PyPI wheel), "python" if with the
+    built-in reader.
     """
 
     def __init__(self):
         self.path = None
+        self.reader = None
         self.prefix = DEFAULT_PREFIX
         self.has_record = False
         self.record_utime = None
@@ -161,7 +170,8 @@ def _events_lcm(path):
         log.close()
 
 
-def _lcm_available():
+def lcm_available():
+    """True if the `lcm` module (PyPI wheel) with lcm.EventLog can be imported."""
     try:
         import lcm  # noqa: F401, PLC0415
     except ImportError:
@@ -188,14 +198,19 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
     """Reads one trial's telemetry log.
 
     path: LCM event log. prefix: channel prefix the writer used (default "SAL_").
-    backend: "lcm" (the lcm module), "python" (built-in reader) or None (lcm if importable).
+    backend: "lcm" (lcm.EventLog of the PyPI wheel), "python" (built-in reader) or None (lcm if
+    importable). The returned log's `reader` says which one was used.
     Returns a TelemetryLog. Raises LogError if the file cannot be opened, a message cannot be
     decoded, the array sizes change within the log, or it holds several TRIAL_RECORDs
-    (several trials: use one log per trial).
+    (several trials: use one log per trial); ImportError if backend="lcm" and the lcm module
+    cannot be imported.
     """
     if backend is None:
-        backend = "lcm" if _lcm_available() else "python"
+        backend = "lcm" if lcm_available() else "python"
     if backend == "lcm":
+        if not lcm_available():
+            raise ImportError("the lcm module (PyPI wheel `lcm`, with lcm.EventLog) cannot be "
+                              "imported: run scripts/setup.sh, which installs it in its venv")
         events = _events_lcm(path)
     elif backend == "python":
         events = _events_python(path)
@@ -205,6 +220,7 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
     out = TelemetryLog()
     out.path = str(path)
     out.prefix = prefix
+    out.reader = backend
     channels = {prefix + suffix: (suffix, cls) for suffix, cls in CHANNELS.items()}
 
     body, act, foot, ctrl = [], [], [], []

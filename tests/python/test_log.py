@@ -1,5 +1,6 @@
 """Reads the log written by test_telemetry (TelemetryPythonFixture.WriteLog) with salamander.log
-and checks shapes and exact values. Run by ctest (telemetry_python) in build/pyenv:
+and checks shapes and exact values. Run by ctest (telemetry_python) in the venv of
+scripts/setup.sh (CMake SALAMANDER_PLOT_PYTHON):
 
     python test_log.py <log>
 
@@ -104,6 +105,8 @@ def main():
 
     log = salamander.log.read(path)
     check(log)
+    # In the venv the default reader is the wheel's lcm.EventLog, not the built-in fallback.
+    assert log.reader == "lcm", "salamander.log.read used the %r reader, not lcm" % log.reader
     expected_counts = {"SAL_TRIAL_RECORD": 1, "SAL_BODY_STATE": N, "SAL_MUSCLE_ACTIVATION": N,
                        "SAL_FOOT_CONTACT": N, "SAL_CONTROLLER_STATE": N, "SAL_TRIAL_END": 1}
     assert log.channel_counts == expected_counts, log.channel_counts
@@ -111,6 +114,7 @@ def main():
     # Both event readers (the lcm module and the built-in one) give the same arrays.
     for backend in ("lcm", "python"):
         other = salamander.log.read(path, backend=backend)
+        assert other.reader == backend, (other.reader, backend)
         check(other)
         for name in ("segment_position_m", "joint_angle_rad", "activation", "foot_down",
                      "controller_values"):

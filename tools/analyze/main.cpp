@@ -1,11 +1,13 @@
 // salamander-analyze: the trial metrics of an LCM log (from salamander-sim --log or lcm-logger),
 // computed by the same library code as the simulator's own summary, so a log analysed later
 // gives identical numbers (DESIGN 10a).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "salamander/salamander.hpp"
 
@@ -14,9 +16,13 @@ namespace {
 const char* kHelp = R"(usage: salamander-analyze LOG [--json FILE] [--prefix SAL_] [--model NAME|FILE]
 
 Reads an LCM log of a trial and prints speed, distance, heading change, duty factor per limb,
-the feet-down histogram, uprightness and cost of transport (as a table, and as JSON with the
-same stable keys as salamander-sim --summary-json). The cycle period, environment and turning
-window come from the trial record in the log.
+the feet-down histogram, stance and swing durations per limb (the mean, and every complete
+phase in the cycle window), uprightness and cost of transport: as a table, and with --json FILE
+as JSON with the same stable keys as salamander-sim --summary-json (docs/metrics.md). The cycle
+period, environment and turning window come from the trial record in the log.
+
+exit status: 0 ok; 1 bad input (missing or unreadable log, no trial record, no samples, bad
+option, output not writable).
 )";
 
 int Run(int argc, char** argv) {
@@ -64,6 +70,23 @@ int Run(int argc, char** argv) {
                 m.duty_factor[2], m.duty_factor[3]);
     std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
                 m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
+    std::printf("complete phases in the window [%.3f, %.3f) s: count, mean (min-max) s\n", m.window_start_s,
+                m.window_end_s);
+    for (int k = 0; k < salamander::kNumLimbs; ++k) {
+      std::printf("  %s", salamander::kLimbNames[k]);
+      for (int phase = 0; phase < 2; ++phase) {
+        const std::vector<double>& d = phase == 0 ? m.stance_durations_s[k] : m.swing_durations_s[k];
+        const double mean = phase == 0 ? m.stance_s[k] : m.swing_s[k];
+        std::printf("  %s %2zu", phase == 0 ? "stance" : "swing", d.size());
+        if (d.empty()) {
+          std::printf(" %-20s", "");
+        } else {
+          const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
+          std::printf(", %.3f (%.3f-%.3f)", mean, *lo, *hi);
+        }
+      }
+      std::printf("\n");
+    }
   }
   if (!json.empty()) {
     std::ofstream out(json);

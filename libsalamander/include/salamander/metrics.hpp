@@ -50,6 +50,13 @@ struct Metrics {
   std::array<double, 5> support_fraction{kNaN, kNaN, kNaN, kNaN, kNaN};  ///< n = 0..4 feet down
   std::array<double, 4> stance_s{kNaN, kNaN, kNaN, kNaN};  ///< mean stance duration per limb, s
   std::array<double, 4> swing_s{kNaN, kNaN, kNaN, kNaN};   ///< mean swing duration per limb, s
+  /// Per limb, in time order: the duration (s) of every complete stance / swing phase in the
+  /// window (the runs that stance_s / swing_s average), and the time of its first sample (s).
+  /// Empty in water.
+  std::array<std::vector<double>, 4> stance_durations_s;
+  std::array<std::vector<double>, 4> swing_durations_s;
+  std::array<std::vector<double>, 4> stance_starts_s;
+  std::array<std::vector<double>, 4> swing_starts_s;
   double muscle_work_J = 0;    ///< muscle work over the whole trial (last - first cumulative), J
   double cost_of_transport = kNaN;  ///< muscle_work_J / (m g distance_m), dimensionless
   int num_cycles = 0;          ///< full cycles in the window; 0 when the window fell back
@@ -62,7 +69,8 @@ struct Metrics {
 Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions& options);
 
 /// The stable JSON summary of a trial (keys in docs/metrics.md). Doubles are written with %.17g,
-/// non-finite numbers as null; in water (has_gait false) duty_factor and support_fraction are null.
+/// non-finite numbers as null; in water (has_gait false) the gait keys (duty_factor,
+/// support_fraction, stance_s, swing_s and the per-phase lists) are null.
 /// The result is bit-identical for identical input and has no trailing newline.
 std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string& status,
                           double real_time_factor);

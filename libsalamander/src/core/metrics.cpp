@@ -192,10 +192,9 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
       for (int k = 0; k < kNumLimbs; ++k) m.duty_factor[k] = static_cast<double>(down[k]) / c;
       for (int n = 0; n <= 4; ++n) m.support_fraction[n] = static_cast<double>(support[n]) / c;
 
-      // Stance/swing: runs that neither contain the first nor the last window sample.
+      // Stance/swing: runs that neither contain the first nor the last window sample (the
+      // complete phases), each listed; the means average those lists in time order.
       for (int k = 0; k < kNumLimbs; ++k) {
-        double stance_sum = 0, swing_sum = 0;
-        int stance_n = 0, swing_n = 0;
         size_t run_start = b;
         for (size_t i = b + 1; i < e; ++i) {
           const bool prev = samples[i - 1].foot_down[k] != 0;
@@ -203,18 +202,18 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
           if (cur == prev) continue;
           if (run_start != b) {  // the run [run_start, i) touches neither edge
             const double d = samples[i].time_s - samples[run_start].time_s;
-            if (prev) {
-              stance_sum += d;
-              ++stance_n;
-            } else {
-              swing_sum += d;
-              ++swing_n;
-            }
+            (prev ? m.stance_durations_s : m.swing_durations_s)[k].push_back(d);
+            (prev ? m.stance_starts_s : m.swing_starts_s)[k].push_back(samples[run_start].time_s);
           }
           run_start = i;
         }
-        m.stance_s[k] = stance_n > 0 ? stance_sum / stance_n : kNaN;
-        m.swing_s[k] = swing_n > 0 ? swing_sum / swing_n : kNaN;
+        const auto mean = [](const std::vector<double>& v) {
+          double sum = 0;
+          for (double d : v) sum += d;
+          return v.empty() ? kNaN : sum / static_cast<double>(v.size());
+        };
+        m.stance_s[k] = mean(m.stance_durations_s[k]);
+        m.swing_s[k] = mean(m.swing_durations_s[k]);
       }
     }
   }
@@ -325,6 +324,31 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
       AppendString(out, kLimbNames[k]);
       out += ": ";
       AppendNumber(out, (*values)[k]);
+    }
+    out += '}';
+  }
+  // Every complete stance / swing phase per limb: durations and start times (s); null in water.
+  using Lists = std::array<std::vector<double>, 4>;
+  for (const auto& [key, lists] : {std::pair<const char*, const Lists*>{"stance_durations_s", &m.stance_durations_s},
+                                   std::pair<const char*, const Lists*>{"swing_durations_s", &m.swing_durations_s},
+                                   std::pair<const char*, const Lists*>{"stance_starts_s", &m.stance_starts_s},
+                                   std::pair<const char*, const Lists*>{"swing_starts_s", &m.swing_starts_s}}) {
+    Key(out, key);
+    if (!m.has_gait) {
+      out += "null";
+      continue;
+    }
+    out += '{';
+    for (int k = 0; k < kNumLimbs; ++k) {
+      if (k) out += ", ";
+      AppendString(out, kLimbNames[k]);
+      out += ": [";
+      const std::vector<double>& v = (*lists)[k];
+      for (size_t i = 0; i < v.size(); ++i) {
+        if (i) out += ", ";
+        AppendNumber(out, v[i]);
+      }
+      out += ']';
     }
     out += '}';
   }
