@@ -17,3 +17,11 @@ if(TARGET salamander_cpg_core AND TARGET cpg)
             -P ${PROJECT_SOURCE_DIR}/cmake/check_plugin_exports.cmake)
   set_tests_properties(cpg_plugin_exports PROPERTIES LABELS cpg TIMEOUT 60)
 endif()
+
+# test_cpg_body: the cpg trials with the body (links Simbody; the plugin is dlopen()ed with
+# RTLD_LOCAL as salamander-sim does), incl. a trial on Simbody's CPodes. Slow: ~2 min.
+if(TARGET cpg AND TARGET salamander::salamander)
+  salamander_test(test_cpg_body SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_cpg_body.cpp
+    LIBS salamander::salamander LABELS "cpg;slow" TIMEOUT 900)
+  add_dependencies(test_cpg_body cpg)
+endif()

@@ -124,6 +124,7 @@ TEST(CpgParams, DeclarationsAreConsistentWithTheDefaults) {
   EXPECT_EQ(n.w_contra, m.w_contra);
   EXPECT_EQ(n.w_limb, m.w_limb);
   EXPECT_EQ(n.w_limb_body, m.w_limb_body);
+  EXPECT_EQ(n.w_body_far, m.w_body_far);
   EXPECT_NEAR(n.body_phase_lag, m.body_phase_lag, 1e-15);
   EXPECT_NEAR(n.limb_body_phase_bias, m.limb_body_phase_bias, 1e-15);
   EXPECT_EQ(n.feedback, m.feedback);
@@ -141,6 +142,16 @@ TEST(CpgParams, DeclarationsAreConsistentWithTheDefaults) {
   EXPECT_EQ(o.output.fold_retractor, def.output.fold_retractor);
   EXPECT_EQ(o.output.abductor_tonic, def.output.abductor_tonic);
   EXPECT_EQ(o.output.adductor_tonic, def.output.adductor_tonic);
+  EXPECT_EQ(o.output.limb_burst, def.output.limb_burst);
+  EXPECT_EQ(o.output.gain_tail, def.output.gain_tail);
+  EXPECT_EQ(o.output.gain_abductor, def.output.gain_abductor);
+  EXPECT_EQ(o.output.gain_adductor, def.output.gain_adductor);
+  EXPECT_EQ(o.output.fore_limb_scale, def.output.fore_limb_scale);
+  EXPECT_EQ(o.output.hind_limb_scale, def.output.hind_limb_scale);
+  EXPECT_EQ(o.output.gain_sidestep, def.output.gain_sidestep);
+  EXPECT_EQ(o.output.sidestep_lead, def.output.sidestep_lead);
+  EXPECT_EQ(o.output.swim_abductor, def.output.swim_abductor);
+  EXPECT_EQ(o.output.swim_adductor, def.output.swim_adductor);
 
   ParamValues bad;
   bad.Set("integrator", "rk4");
@@ -216,6 +227,21 @@ TEST(CpgController, ActivationsStayInUnitIntervalOverDrive0To6) {
         }
       });
     }
+  }
+  // The burst pattern with the side-step and large gains, left and right drives apart.
+  for (double d = 0.0; d <= 6.0 + 1e-9; d += 0.5) {
+    ParamValues p;
+    p.Set("drive_left", d).Set("drive_right", std::max(0.0, d - 0.75)).Set("limb_pattern", "burst")
+        .Set("gain_limb", 0.95).Set("gain_abductor", 0.95).Set("gain_adductor", 0.95)
+        .Set("fore_limb_scale", 2.0).Set("gain_sidestep", 2.0).Set("gain_tail", 0.95)
+        .Set("swim_abductor", 1.0).Set("swim_adductor", 1.0).Set("fold_retractor", 1.0);
+    auto c = Make(p, static_cast<std::uint64_t>(d * 2) + 3);
+    Steps(*c, 0, 2000, [&](double, const std::vector<double>& e) {
+      for (double v : e) {
+        ASSERT_TRUE(std::isfinite(v) && v >= 0.0 && v <= 1.0);
+        ++count;
+      }
+    });
   }
   // A full sweep 0 -> 6 in 12 s through every regime boundary.
   ParamValues p;
@@ -299,6 +325,81 @@ TEST(CpgController, LimbMuscleMapping) {
   Steps(*o, 0, 2000, [&](double, const std::vector<double>& a) {
     for (double v : a) ASSERT_EQ(v, 0.0);
   });
+}
+
+TEST(CpgController, BurstPatternSideStepAndSwimmingLimbs) {
+  // limb_pattern burst (the walking trial's mapping): b = max(cos, 0)^3, Eq. 2 muscle g r b, Eq. 3
+  // muscle g (R - r b); fore/hind scales; gain_tail on tail7..tail0; the elbow side-step from the
+  // drive difference.
+  ParamValues p;
+  p.Set("drive_left", 2.25).Set("drive_right", 1.75).Set("limb_pattern", "burst")
+      .Set("gain_limb", 0.178).Set("gain_abductor", 0.305).Set("gain_adductor", 0.204)
+      .Set("abductor_tonic", 0.0).Set("adductor_tonic", 0.05).Set("extensor_tonic", 0.25)
+      .Set("flexor_tonic", 0.25).Set("fore_limb_scale", 1.15).Set("hind_limb_scale", 0.85)
+      .Set("gain_axial", 0.02).Set("gain_tail", 0.3).Set("gain_sidestep", 0.15);
+  auto c = Make(p, 4);
+  Steps(*c, 0, 6000, [&](double, const std::vector<double>&) {});
+  const auto y = c->network().state();
+  std::vector<double> e(kNumMuscles);
+  c->Step(At(6.0), e);
+  const NetworkOptions def;
+  auto b = [](double th) { return std::pow(std::max(0.0, std::cos(th)), 3); };
+  const double lead = kTwoPi * 0.09, slead = kTwoPi * 0.08, s = 0.15 * (2.25 - 1.75);
+  for (int l = 0; l < kNumLimbs; ++l) {
+    const std::string L = kLimbs[l];
+    const int i = LimbOscillator(l);
+    const double r = y[kNumOscillators + i], th = y[i];
+    const double R = def.limb.R(IsLeftLimb(l) ? 2.25 : 1.75);
+    const double k = IsForeLimb(l) ? 1.15 : 0.85;
+    EXPECT_NEAR(e[Index(L + "_protractor")], k * 0.178 * r * b(th), 1e-12) << L;
+    EXPECT_NEAR(e[Index(L + "_retractor")], k * 0.178 * (R - r * b(th)), 1e-12) << L;
+    EXPECT_NEAR(e[Index(L + "_abductor")], k * 0.305 * r * b(th + lead), 1e-12) << L;
+    EXPECT_NEAR(e[Index(L + "_adductor")], 0.05 + k * 0.204 * (R - r * b(th + lead)), 1e-12) << L;
+    double ext = 0.25, flx = 0.25;
+    if (IsForeLimb(l)) {
+      const double eq2 = s * r * b(th + slead), eq3 = s * (R - r * b(th + slead));
+      ext += IsLeftLimb(l) ? eq2 : eq3;  // d_left > d_right: the left elbow extends in swing
+      flx += IsLeftLimb(l) ? eq3 : eq2;
+    }
+    EXPECT_NEAR(e[Index(L + "_extensor")], ext, 1e-12) << L;
+    EXPECT_NEAR(e[Index(L + "_flexor")], flx, 1e-12) << L;
+  }
+  EXPECT_NEAR(e[Index("trunk2_left")], 0.02 * y[kNumOscillators + 3] * (1 + std::cos(y[3])), 1e-12);
+  EXPECT_NEAR(e[Index("tail4_right")],
+              0.3 * y[kNumOscillators + BodyRight(9)] * (1 + std::cos(y[BodyRight(9)])), 1e-12);
+  // At lock (r = R, equal drives: uniform phase speed) the burst pattern is Eqs. 2-3: the
+  // protractor dominates (swing) during 20.8 % of the cycle.
+  ParamValues eq = p;
+  eq.Set("drive_left", 2.0).Set("drive_right", 2.0);
+  auto ce = Make(eq, 4);
+  Steps(*ce, 0, 6000, [&](double, const std::vector<double>&) {});
+  int swing = 0, n = 0;
+  Steps(*ce, 6000, 8500, [&](double, const std::vector<double>& a) {
+    swing += a[Index("lf_protractor")] > a[Index("lf_retractor")];
+    ++n;
+  });
+  std::printf("  burst pattern: lf protractor dominant %.3f of the time\n", double(swing) / n);
+  EXPECT_NEAR(double(swing) / n, 0.208, 0.01);
+
+  // Swimming: swim_abductor / swim_adductor replace the tonic levels; the rhythm is off.
+  ParamValues w;
+  w.Set("drive_left", 4.0).Set("drive_right", 4.0).Set("limb_pattern", "burst")
+      .Set("fold_retractor", 0.5).Set("swim_abductor", 0.15).Set("swim_adductor", 0.25)
+      .Set("gain_sidestep", 0.5);
+  auto sw = Make(w, 4);
+  std::vector<double> last;
+  Steps(*sw, 0, 3000, [&](double, const std::vector<double>& a) { last = a; });
+  for (const char* l : {"lf", "rf", "lh", "rh"}) {
+    const std::string L = l;
+    EXPECT_NEAR(last[Index(L + "_retractor")], 0.5, 1e-9) << L;
+    EXPECT_NEAR(last[Index(L + "_protractor")], 0.0, 1e-9) << L;
+    EXPECT_NEAR(last[Index(L + "_abductor")], 0.15, 1e-9) << L;
+    EXPECT_NEAR(last[Index(L + "_adductor")], 0.25, 1e-9) << L;
+    EXPECT_EQ(last[Index(L + "_extensor")], 0.3) << L;  // no side-step while swimming
+  }
+  ParamValues bad;
+  bad.Set("limb_pattern", "square");
+  EXPECT_THROW(ParseOptions(bad.Build()), std::invalid_argument);
 }
 
 TEST(CpgController, OutputAtTickStartThenIntegrate) {

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -112,8 +114,20 @@ TEST(CpgNetwork, CouplingStructure) {
           EXPECT_NEAR(Wrap(phi(i, j) + phi(j, i)), 0.0, 1e-12) << i << "," << j;
         }
       }
-  // 52 body-neighbour + 28 left-right + 8 limb-limb + 28 limb->body.
-  EXPECT_EQ(edges, 116);
+  // 52 body-neighbour + 312 long-range same-side (w_body_far: 2 x (14 x 13 - 26)) + 28 left-right
+  // + 8 limb-limb + 28 limb->body.
+  EXPECT_EQ(edges, 428);
+  EXPECT_DOUBLE_EQ(w(BodyLeft(0), BodyLeft(13)), 1.0);                 // w_body_far
+  EXPECT_NEAR(phi(BodyLeft(0), BodyLeft(13)), -13 * kTwoPi / 14, 1e-12);  // tail0 lags 13 joints
+  EXPECT_NEAR(phi(BodyRight(9), BodyRight(2)), 7 * kTwoPi / 14, 1e-12);
+  EXPECT_DOUBLE_EQ(w(BodyLeft(0), BodyRight(5)), 0.0);                 // not across sides
+  NetworkOptions near_only;
+  near_only.w_body_far = 0;
+  Network m(near_only, 1);
+  int near_edges = 0;
+  for (int i = 0; i < kNumOscillators; ++i)
+    for (int j = 0; j < kNumOscillators; ++j) near_edges += m.weights()(i, j) != 0;
+  EXPECT_EQ(near_edges, 116);
   EXPECT_DOUBLE_EQ(w(BodyLeft(3), BodyLeft(4)), 10.0);
   EXPECT_DOUBLE_EQ(phi(BodyLeft(3), BodyLeft(4)), -kTwoPi / 14);  // caudal neighbour lags
   EXPECT_DOUBLE_EQ(phi(BodyLeft(4), BodyLeft(3)), kTwoPi / 14);
@@ -254,6 +268,7 @@ TEST(CpgNetwork, LeftRightAndLimbPatternsLockWithin5s) {
     RunTo(swim, 5.0);
     worst_lr_swim = std::max(worst_lr_swim, MaxLeftRightError(swim));
     EXPECT_LT(MaxLeftRightError(swim), 0.05) << "seed " << seed;
+    EXPECT_LT(MaxWaveError(swim), 0.05) << "seed " << seed;
 
     Network step(AtDrive(2.0), seed);
     RunTo(step, 5.0);
@@ -267,53 +282,72 @@ TEST(CpgNetwork, LeftRightAndLimbPatternsLockWithin5s) {
 }
 
 TEST(CpgNetwork, TravellingWaveHeadLeads) {
-  // The wave's slowest relaxation is the chain's first Laplacian mode, rate
-  // lambda = w_body R 2 (1 - cos(pi/14)) = 0.229 /s at d = 4: from random phases the wave is at
-  // ~0.1-0.36 rad after 5 s and reaches 0.05 rad only after ~14 s (docs/cpg.md). Asserted: all 20
-  // seeds at 0.05 rad by t = 16 s, and the measured decay rate equals lambda.
-  const double d = 4.0;
-  double worst5 = 0, worst16 = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    Network n(AtDrive(d), seed);
-    RunTo(n, 5.0);
-    worst5 = std::max(worst5, MaxWaveError(n));
-    RunTo(n, 16.0);
-    worst16 = std::max(worst16, MaxWaveError(n));
-    EXPECT_LT(MaxWaveError(n), 0.05) << "seed " << seed;
-    EXPECT_LT(MaxLeftRightError(n), 1e-3) << "seed " << seed;
+  // With the nearest-neighbour chain alone (w_body_far = 0) the wave relaxes at the chain's first
+  // Laplacian mode, w_body R 2 (1 - cos(pi/14)) = 0.229 /s at d = 4: 0.36 rad after 5 s for the
+  // worst of 20 seeds. The long-range same-side couplings (w_body_far = 1, biases consistent with
+  // the chain) raise the slowest rate to R (14 w_far + (w_body - w_far) 2 (1 - cos(pi/14))) =
+  // 6.6 /s at d = 4 (complete graph + chain, docs/cpg.md) and every
+  // seed locks within 5 s. Asserted at t = 5 s for d = 3.01, 4 and 5: wave (head leads by
+  // 2 pi / 14 per joint) and left-right antiphase within 0.05 rad.
+  double worst5 = 0, latest = 0;
+  for (double d : {3.01, 4.0, 5.0}) {
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      Network n(AtDrive(d), seed);
+      double locked_at = -1;
+      RunTo(n, 5.0, [&](const Network& m) {
+        if (MaxWaveError(m) < 0.05 && MaxLeftRightError(m) < 0.05) {
+          if (locked_at < 0) locked_at = m.time();
+        } else {
+          locked_at = -1;
+        }
+      });
+      worst5 = std::max(worst5, MaxWaveError(n));
+      latest = std::max(latest, locked_at < 0 ? 99.0 : locked_at);
+      EXPECT_LT(MaxWaveError(n), 0.05) << "d=" << d << " seed " << seed;
+      EXPECT_LT(MaxLeftRightError(n), 0.05) << "d=" << d << " seed " << seed;
+      // Direction: the head leads (neck ahead of trunk4 by +2 pi / 14).
+      EXPECT_NEAR(Wrap(n.Phase(BodyLeft(0)) - n.Phase(BodyLeft(1))), kTwoPi / 14, 0.05);
+    }
   }
-  Network n(AtDrive(d), 5);
-  RunTo(n, 10.0);
-  const double e10 = MaxWaveError(n);
-  RunTo(n, 15.0);
-  const double e15 = MaxWaveError(n);
-  const double rate = std::log(e10 / e15) / 5.0;
-  const NetworkOptions o;
-  const double lambda = o.w_body * o.body.R(d) * 2 * (1 - std::cos(kPi / kNumAxial));
-  std::printf("  wave (20 seeds, d=4): max error %.3g rad at 5 s, %.3g rad at 16 s; decay rate %.4f /s (theory %.4f)\n",
-              worst5, worst16, rate, lambda);
-  EXPECT_NEAR(rate, lambda, 0.05 * lambda);
-  // Direction: the head leads (neck ahead of trunk4 by +2 pi / 14).
-  EXPECT_NEAR(Wrap(n.Phase(BodyLeft(0)) - n.Phase(BodyLeft(1))), kTwoPi / 14, 0.05);
+  std::printf("  wave (20 seeds, d=3.01, 4, 5): max error %.3g rad at 5 s; locked (wave and left-right < 0.05 rad for good) by %.2f s\n",
+              worst5, latest);
+  // The nearest-neighbour chain alone is the slow case the long-range couplings fix.
+  NetworkOptions chain = AtDrive(4.0);
+  chain.w_body_far = 0;
+  double worst_chain = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    Network n(chain, seed);
+    RunTo(n, 5.0);
+    worst_chain = std::max(worst_chain, MaxWaveError(n));
+  }
+  std::printf("  nearest-neighbour chain only (w_body_far = 0): max wave error %.3g rad at 5 s\n", worst_chain);
+  EXPECT_GT(worst_chain, 0.05);
 }
 
 TEST(CpgNetwork, SteppingIsAStandingWaveWithTrunkAndTailInAntiphase) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    Network n(AtDrive(2.0), seed);
-    RunTo(n, 5.0);
-    // Trunk (fore girdle) and tail (hind girdle) in antiphase, via lf/lh antiphase.
-    EXPECT_NEAR(std::fabs(Wrap(n.Phase(BodyLeft(3)) - n.Phase(BodyLeft(9)))), kPi, 0.1);
-    // Each girdle region bends nearly as one (a standing wave, not one travelling wave).
-    double spread = 0;
-    for (int j = 1; j < kNumForeGirdle; ++j)
-      spread = std::max(spread, std::fabs(Wrap(n.Phase(BodyLeft(j)) - n.Phase(BodyLeft(0)))));
-    EXPECT_LT(spread, 0.5);
-    // Body left side antiphase to the ipsilateral limb (limb_body_phase_bias = pi).
-    EXPECT_NEAR(std::fabs(Wrap(n.Phase(LimbOscillator(0)) - n.Phase(BodyLeft(3)))), kPi, 0.3);
-    if (seed == 1)
-      std::printf("  stepping d=2: trunk2-tail4 %.3f rad, neck..trunk0 spread %.3f rad, lf-trunk2_left %.3f rad\n",
-                  Wrap(n.Phase(BodyLeft(3)) - n.Phase(BodyLeft(9))), spread,
-                  Wrap(n.Phase(LimbOscillator(0)) - n.Phase(BodyLeft(3))));
+  // Reference couplings (nearest neighbours only, w_body_far = 0): a standing-wave-like S, each
+  // girdle region bending nearly as one (spread < 0.5 rad). The default long-range couplings
+  // (w_body_far = 1, travelling-wave biases) bend each region further toward the wave: spread
+  // 0.79 rad (docs/cpg.md); trunk and tail stay in antiphase.
+  for (double far : {0.0, 1.0}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      NetworkOptions o = AtDrive(2.0);
+      o.w_body_far = far;
+      Network n(o, seed);
+      RunTo(n, 5.0);
+      // Trunk (fore girdle) and tail (hind girdle) in antiphase, via lf/lh antiphase.
+      EXPECT_NEAR(std::fabs(Wrap(n.Phase(BodyLeft(3)) - n.Phase(BodyLeft(9)))), kPi, far > 0 ? 0.15 : 0.1);
+      double spread = 0;
+      for (int j = 1; j < kNumForeGirdle; ++j)
+        spread = std::max(spread, std::fabs(Wrap(n.Phase(BodyLeft(j)) - n.Phase(BodyLeft(0)))));
+      EXPECT_LT(spread, far > 0 ? 0.9 : 0.5);
+      // Body left side antiphase to the ipsilateral limb (limb_body_phase_bias = pi).
+      EXPECT_NEAR(std::fabs(Wrap(n.Phase(LimbOscillator(0)) - n.Phase(BodyLeft(3)))), kPi, 0.3);
+      if (seed == 1)
+        std::printf("  stepping d=2, w_body_far %g: trunk2-tail4 %.3f rad, neck..trunk0 spread %.3f rad, lf-trunk2_left %.3f rad\n",
+                    far, Wrap(n.Phase(BodyLeft(3)) - n.Phase(BodyLeft(9))), spread,
+                    Wrap(n.Phase(LimbOscillator(0)) - n.Phase(BodyLeft(3))));
+    }
   }
 }
 
@@ -465,8 +499,129 @@ TEST(CpgNetwork, StretchFeedbackIsFiniteAndActsOnPhases) {
   SensorInput bent;
   bent.axial_angle_rad.fill(0.3);
   Network a(AtDrive(4.0), 3), b(fb, 3);
-  RunTo(a, 2.0, nullptr, bent);
-  RunTo(b, 2.0, nullptr, bent);
-  EXPECT_GT(std::fabs(a.Phase(BodyLeft(3)) - b.Phase(BodyLeft(3))), 1e-3);
+  a.Anchor(0.0);
+  b.Anchor(0.0);
+  double max_diff = 0;  // the feedback wobbles the phase within each cycle
+  for (long k = 0; k < 2000; ++k) {
+    a.Advance((k + 1) * kDt, bent);
+    b.Advance((k + 1) * kDt, bent);
+    max_diff = std::max(max_diff, std::fabs(a.Phase(BodyLeft(3)) - b.Phase(BodyLeft(3))));
+  }
+  EXPECT_GT(max_diff, 1e-2);
   for (double v : b.state()) EXPECT_TRUE(std::isfinite(v));
+}
+
+namespace {
+// A network in which only the left-right pairs are coupled (w_contra = w), at drive 4 (limbs off),
+// started at r = R, r' = 0 (constant amplitude) with the pair phase differences eps0[k] =
+// theta_right - theta_left - pi. Each pair then obeys eps' = -2 R w sin(eps):
+// tan(eps / 2) = tan(eps0 / 2) exp(-2 R w t).
+std::unique_ptr<Network> TwoOscillatorPairs(double w, double rtol, const std::vector<double>& eps0) {
+  NetworkOptions o = AtDrive(4.0);
+  o.w_body = o.w_body_far = o.w_limb = o.w_limb_body = 0.0;
+  o.w_contra = w;
+  o.rtol = rtol;
+  auto n = std::make_unique<Network>(o, 1);
+  auto bytes = n->Save();
+  std::array<double, kNumStates> y{};
+  const double R = o.body.R(4.0);
+  for (int k = 0; k < kNumAxial; ++k) {
+    y[BodyLeft(k)] = 0.3 * k;
+    y[BodyRight(k)] = 0.3 * k + kPi + eps0[k];
+    y[kNumOscillators + BodyLeft(k)] = R;
+    y[kNumOscillators + BodyRight(k)] = R;
+  }
+  std::memcpy(bytes.data() + bytes.size() - sizeof(double) * kNumStates, y.data(), sizeof(double) * kNumStates);
+  std::uint32_t anchored = 1;
+  std::memcpy(bytes.data() + 3 * sizeof(std::uint32_t), &anchored, sizeof anchored);
+  n->Restore(bytes);
+  return n;
+}
+}  // namespace
+
+TEST(CpgNetwork, CvodeAccuracyTwoCoupledOscillators) {
+  const double w = 1.0, R = NetworkOptions{}.body.R(4.0);
+  std::vector<double> eps0;
+  for (int k = 0; k < kNumAxial; ++k) eps0.push_back(-3.0 + 6.0 * k / (kNumAxial - 1));  // -3 .. 3 rad
+  const double rtol = NetworkOptions{}.rtol, atol = NetworkOptions{}.atol;
+  const double tol = rtol * 1.0 + atol;  // the phases' error scale (1 rad)
+  auto a = TwoOscillatorPairs(w, rtol, eps0);
+  auto b = TwoOscillatorPairs(w, rtol / 10, eps0);
+  double err = 0, err_tight = 0, change = 0;
+  std::vector<double> ea(kNumAxial), eb(kNumAxial);
+  for (long k = 0; k < 3000; ++k) {  // 3 s: 2 R w t = 2.7, eps falls by e^-2.7
+    const double t = (k + 1) * kDt;
+    a->Advance(t, SensorInput{});
+    b->Advance(t, SensorInput{});
+    for (int j = 0; j < kNumAxial; ++j) {
+      const double exact = 2 * std::atan(std::tan(eps0[j] / 2) * std::exp(-2 * R * w * t));
+      const double na = Wrap(a->Phase(BodyRight(j)) - a->Phase(BodyLeft(j)) - kPi);
+      const double nb = Wrap(b->Phase(BodyRight(j)) - b->Phase(BodyLeft(j)) - kPi);
+      err = std::max(err, std::fabs(na - exact));
+      err_tight = std::max(err_tight, std::fabs(nb - exact));
+      change = std::max(change, std::fabs(na - nb));
+      EXPECT_EQ(a->Amplitude(BodyLeft(j)), R);  // constant amplitude
+    }
+  }
+  std::printf("  two coupled oscillators (w = %g, R = %.3f, 3 s, 14 pairs): max |eps - exact| = %.3g (rtol %.0e), %.3g (rtol %.0e); change %.3g; tolerance %.3g\n",
+              w, R, err, rtol, err_tight, rtol / 10, change, tol);
+  EXPECT_LT(err, tol);
+  EXPECT_LT(err_tight, tol);
+  EXPECT_LT(change, tol);
+}
+
+TEST(CpgNetwork, CvodeAccuracyAmplitudeStepResponse) {
+  // r(t) = R (1 - (1 + a t / 2) exp(-a t / 2)) at the default tolerances; tol = rtol R + atol.
+  double err[2] = {0, 0}, change = 0;
+  const NetworkOptions def = AtDrive(4.0);
+  const double R = def.body.R(4.0), a = def.amplitude_rate;
+  NetworkOptions tight = def;
+  tight.rtol = def.rtol / 10;
+  Network n(def, 3), m(tight, 3);
+  n.Anchor(0.0);
+  m.Anchor(0.0);
+  for (long k = 0; k < 2000; ++k) {
+    const double t = (k + 1) * kDt;
+    n.Advance(t, SensorInput{});
+    m.Advance(t, SensorInput{});
+    const double exact = R * (1 - (1 + a * t / 2) * std::exp(-a * t / 2));
+    for (int i = 0; i < kNumBody; ++i) {
+      err[0] = std::max(err[0], std::fabs(n.Amplitude(i) - exact));
+      err[1] = std::max(err[1], std::fabs(m.Amplitude(i) - exact));
+      change = std::max(change, std::fabs(n.Amplitude(i) - m.Amplitude(i)));
+    }
+  }
+  const double tol = def.rtol * R + def.atol;
+  std::printf("  amplitude step (R = %.3f, 2 s): max |r - exact| = %.3g (rtol %.0e), %.3g (rtol %.0e); change %.3g; tolerance %.3g\n",
+              R, err[0], def.rtol, err[1], tight.rtol, change, tol);
+  EXPECT_LT(err[0], tol);
+  EXPECT_LT(err[1], tol);
+  EXPECT_LT(change, tol);
+}
+
+TEST(CpgNetwork, ContactFeedbackShiftsTheLimbPhaseLag) {
+  // Only the left fore foot is loaded: with contact feedback its swing is braked and the locked
+  // limb pattern shifts; the lag lf - rf (pi without feedback) moves by >= 0.1 rad.
+  SensorInput lf_down;
+  lf_down.foot_down = {1, 0, 0, 0};
+  auto lag = [&](double k) {
+    NetworkOptions o = AtDrive(2.0);
+    o.feedback = Feedback::kContact;
+    o.feedback_gain = k;
+    Network n(o, 3);
+    RunTo(n, 8.0, nullptr, lf_down);
+    // Mean over one cycle (the braking is periodic, so the lag oscillates within a cycle).
+    double sum = 0;
+    int cnt = 0;
+    RunTo(n, 8.0 + 1.0 / o.limb.Nu(2.0), [&](const Network& m) {
+      sum += Wrap(m.Phase(LimbOscillator(0)) - m.Phase(LimbOscillator(1)));
+      ++cnt;
+    }, lf_down);
+    return sum / cnt;
+  };
+  const double off = lag(0.0), on = lag(5.0);
+  std::printf("  lf - rf lag: feedback off %.4f rad, contact feedback (k = 5, lf loaded) %.4f rad, difference %.4f rad\n",
+              off, on, std::fabs(Wrap(on - off)));
+  EXPECT_NEAR(std::fabs(off), kPi, 0.01);
+  EXPECT_GE(std::fabs(Wrap(on - off)), 0.1);
 }

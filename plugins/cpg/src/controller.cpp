@@ -130,10 +130,15 @@ std::array<double, kNumMuscles> CpgController::Activations(const std::array<doub
   auto clamp01 = [](double v) { return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v); };
   auto x = [&](int i) { return std::max(0.0, y[kNumOscillators + i]) * (1.0 + std::cos(y[i])); };
   for (int j = 0; j < kNumAxial; ++j) {
-    e[AxialMuscle(j, true)] = clamp01(o.gain_axial * x(BodyLeft(j)));
-    e[AxialMuscle(j, false)] = clamp01(o.gain_axial * x(BodyRight(j)));
+    const double g = j < kNumForeGirdle ? o.gain_axial : o.gain_tail;
+    e[AxialMuscle(j, true)] = clamp01(g * x(BodyLeft(j)));
+    e[AxialMuscle(j, false)] = clamp01(g * x(BodyRight(j)));
   }
   const double lead = kTwoPi * o.abductor_lead;
+  auto burst = [](double th) {
+    const double c = std::max(0.0, std::cos(th));
+    return c * c * c;
+  };
   for (int l = 0; l < kNumLimbs; ++l) {
     const int i = LimbOscillator(l);
     const double r = std::max(0.0, y[kNumOscillators + i]);
@@ -143,13 +148,43 @@ std::array<double, kNumMuscles> CpgController::Activations(const std::array<doub
     const bool swimming = !stepping && n.body.Active(d);
     const bool on = stepping || swimming;
     const double fold = swimming ? o.fold_retractor : 0.0;
-    e[LimbMuscleIndex(l, kProtractor)] = clamp01(o.gain_limb * r * (1.0 + std::cos(th)));
-    e[LimbMuscleIndex(l, kRetractor)] = clamp01(o.gain_limb * r * (1.0 - std::cos(th)) + fold);
-    const double abd = on ? o.abductor_tonic : 0.0, add = on ? o.adductor_tonic : 0.0;
-    e[LimbMuscleIndex(l, kAbductor)] = clamp01(abd + o.gain_limb * r * (1.0 + std::cos(th + lead)));
-    e[LimbMuscleIndex(l, kAdductor)] = clamp01(add + o.gain_limb * r * (1.0 - std::cos(th + lead)));
-    e[LimbMuscleIndex(l, kExtensor)] = on ? clamp01(o.extensor_tonic) : 0.0;
-    e[LimbMuscleIndex(l, kFlexor)] = on ? clamp01(o.flexor_tonic) : 0.0;
+    const double scale = IsForeLimb(l) ? o.fore_limb_scale : o.hind_limb_scale;
+    double abd = on ? o.abductor_tonic : 0.0, add = on ? o.adductor_tonic : 0.0;
+    if (swimming && o.swim_abductor >= 0.0) abd = o.swim_abductor;
+    if (swimming && o.swim_adductor >= 0.0) add = o.swim_adductor;
+    if (o.limb_burst) {
+      // Eqs. 2-3 in the CPG's phase: the Eq. 2 muscle bursts around theta = 0 (abductor:
+      // theta = -lead), the Eq. 3 muscle holds g R and drops by the same burst g r b, so at
+      // r = R it is g R (1 - b): stance posture from the start, the rhythm growing with r.
+      const double R = n.limb.R(d);
+      const double bp = burst(th), ba = burst(th + lead);
+      const double gp = scale * o.gain_limb, gab = scale * o.gain_abductor,
+                   gad = scale * o.gain_adductor;
+      e[LimbMuscleIndex(l, kProtractor)] = clamp01(gp * r * bp);
+      e[LimbMuscleIndex(l, kRetractor)] = clamp01(gp * (R - r * bp) + fold);
+      e[LimbMuscleIndex(l, kAbductor)] = clamp01(abd + gab * r * ba);
+      e[LimbMuscleIndex(l, kAdductor)] = clamp01(add + gad * (R - r * ba));
+    } else {
+      const double g = scale * o.gain_limb;
+      e[LimbMuscleIndex(l, kProtractor)] = clamp01(g * r * (1.0 + std::cos(th)));
+      e[LimbMuscleIndex(l, kRetractor)] = clamp01(g * r * (1.0 - std::cos(th)) + fold);
+      e[LimbMuscleIndex(l, kAbductor)] = clamp01(abd + g * r * (1.0 + std::cos(th + lead)));
+      e[LimbMuscleIndex(l, kAdductor)] = clamp01(add + g * r * (1.0 - std::cos(th + lead)));
+    }
+    double ext = on ? o.extensor_tonic : 0.0, flx = on ? o.flexor_tonic : 0.0;
+    if (stepping && IsForeLimb(l) && o.gain_sidestep != 0.0) {
+      // Side-stepping (the prescribed plugin's elbow turn) scaled by the drive difference:
+      // turning-side elbow extends in swing (Eq. 2 shape) and flexes in stance (Eq. 3 shape),
+      // the other elbow the reverse.
+      const double s = o.gain_sidestep * (net_->Drive(true, t) - net_->Drive(false, t));
+      const bool turning_side = (s > 0) == IsLeftLimb(l);
+      const double R = n.limb.R(d), b = burst(th + kTwoPi * o.sidestep_lead);
+      const double eq2 = std::fabs(s) * r * b, eq3 = std::fabs(s) * std::max(0.0, R - r * b);
+      ext += turning_side ? eq2 : eq3;
+      flx += turning_side ? eq3 : eq2;
+    }
+    e[LimbMuscleIndex(l, kExtensor)] = clamp01(ext);
+    e[LimbMuscleIndex(l, kFlexor)] = clamp01(flx);
   }
   return e;
 }

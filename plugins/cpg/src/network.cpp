@@ -153,6 +153,18 @@ void Network::BuildCouplings() {
       couple(tail, head, opt_.w_body, +opt_.body_phase_lag);
     }
   }
+  if (opt_.w_body_far != 0.0) {
+    // Long-range same-side couplings, bias (m - k) lag: theta_k - theta_m = (m - k) lag at lock,
+    // exactly what the chain of neighbour biases implies, so the locked wave is unchanged.
+    for (int side = 0; side < 2; ++side)
+      for (int k = 0; k < kNumAxial; ++k)
+        for (int m = 0; m < kNumAxial; ++m) {
+          if (std::abs(m - k) < 2) continue;
+          const int i = side == 0 ? BodyLeft(k) : BodyRight(k);
+          const int j = side == 0 ? BodyLeft(m) : BodyRight(m);
+          couple(i, j, opt_.w_body_far, -(m - k) * opt_.body_phase_lag);
+        }
+  }
   for (int k = 0; k < kNumAxial; ++k) {  // left-right antiphase
     couple(BodyLeft(k), BodyRight(k), opt_.w_contra, kPi);
     couple(BodyRight(k), BodyLeft(k), opt_.w_contra, kPi);

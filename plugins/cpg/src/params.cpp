@@ -35,6 +35,7 @@ CpgOptions ParseOptions(const PluginParams& p) {
   num("w_contra", n.w_contra);
   num("w_limb", n.w_limb);
   num("w_limb_body", n.w_limb_body);
+  num("w_body_far", n.w_body_far);
   num("body_phase_lag", n.body_phase_lag);
   num("limb_body_phase_bias", n.limb_body_phase_bias);
   num("feedback_gain", n.feedback_gain);
@@ -63,6 +64,21 @@ CpgOptions ParseOptions(const PluginParams& p) {
   num("abductor_tonic", out.abductor_tonic);
   num("adductor_tonic", out.adductor_tonic);
   num("fold_retractor", out.fold_retractor);
+  num("gain_tail", out.gain_tail);
+  num("gain_abductor", out.gain_abductor);
+  num("gain_adductor", out.gain_adductor);
+  num("fore_limb_scale", out.fore_limb_scale);
+  num("hind_limb_scale", out.hind_limb_scale);
+  num("gain_sidestep", out.gain_sidestep);
+  num("sidestep_lead", out.sidestep_lead);
+  num("swim_abductor", out.swim_abductor);
+  num("swim_adductor", out.swim_adductor);
+  if (p.Has("limb_pattern")) {
+    const std::string k = p.Text("limb_pattern");
+    if (k == "cosine") out.limb_burst = false;
+    else if (k == "burst") out.limb_burst = true;
+    else throw std::invalid_argument("cpg: limb_pattern '" + k + "' is not cosine or burst");
+  }
   if (n.body.d_low > n.body.d_high)
     throw std::invalid_argument("cpg: body_d_low exceeds body_d_high");
   if (n.limb.d_low > n.limb.d_high)

@@ -74,6 +74,10 @@ struct NetworkOptions {
   double w_contra = 10.0;        ///< left <-> right body oscillators of one joint
   double w_limb = 10.0;          ///< limb <-> limb (adjacent limbs)
   double w_limb_body = 30.0;     ///< limb -> body oscillators of its girdle (one way)
+  /// Same-side body oscillators k and m with |k - m| >= 2 (every such pair, both ways), bias
+  /// (m - k) body_phase_lag: consistent with the neighbour biases, it speeds up the wave's
+  /// locking (the nearest-neighbour chain alone relaxes at w_body R 2 (1 - cos(pi/14))).
+  double w_body_far = 1.0;
   double body_phase_lag = kTwoPi / kNumAxial;  ///< rad per joint, head leads
   double limb_body_phase_bias = kPi;  ///< theta_limb - theta_body(same side, same girdle)
   Feedback feedback = Feedback::kNone;

@@ -21,6 +21,19 @@ struct OutputOptions {
   double abductor_tonic = 0.2;  ///< added to the abductor while the network is on
   double adductor_tonic = 0.3;  ///< added to the adductor while the network is on
   double fold_retractor = 0.6;  ///< retractor activation folding the limbs back when swimming
+  /// Limb pattern: false = cosine (gain r (1 +- cos)), true = burst (Eqs. 2-3 of Harischandra
+  /// et al. 2010 in the CPG's phase: b = max(cos, 0)^3; Eq. 2 muscle g r b, Eq. 3 muscle
+  /// g (R - r b)).
+  bool limb_burst = false;
+  double gain_tail = 0.08;       ///< tail7..tail0 activation = gain_tail * x (neck, trunk: gain_axial)
+  double gain_abductor = 0.4;    ///< burst pattern: abductor g (gain of r b(theta + lead))
+  double gain_adductor = 0.4;    ///< burst pattern: adductor g (R - r b(theta + lead))
+  double fore_limb_scale = 1.0;  ///< multiplies the rhythmic limb terms of the fore limbs
+  double hind_limb_scale = 1.0;  ///< ... and of the hind limbs
+  double gain_sidestep = 0.0;    ///< elbow side-step pattern amplitude per unit (d_left - d_right) and r
+  double sidestep_lead = 0.08;   ///< cycles by which the elbow pattern leads the protractor
+  double swim_abductor = -1.0;   ///< swimming: abductor activation (< 0: abductor_tonic)
+  double swim_adductor = -1.0;   ///< swimming: adductor activation (< 0: adductor_tonic)
 };
 
 struct CpgOptions {
@@ -71,6 +84,9 @@ inline constexpr salamander_param_decl kCpgParams[] = {
      "coupling weight between adjacent limbs (bias pi; diagonal limbs lock in phase)"},
     {"w_limb_body", SALAMANDER_PARAM_DOUBLE, "1/s", "30.0", 0.0, 1000.0,
      "one-way weight limb -> same-side body oscillators of its girdle"},
+    {"w_body_far", SALAMANDER_PARAM_DOUBLE, "1/s", "1.0", 0.0, 1000.0,
+     "weight between same-side body oscillators 2..13 joints apart (bias: that many body_phase_lag); "
+     "locks the travelling wave within ~2 s (0 = neighbours only)"},
     {"body_phase_lag", SALAMANDER_PARAM_DOUBLE, "rad", "0.44879895051282759", -3.15, 3.15,
      "phase lag per axial joint, head leads (default 2 pi / 14: one wave per body)"},
     {"limb_body_phase_bias", SALAMANDER_PARAM_DOUBLE, "rad", "3.1415926535897931", -6.3, 6.3,
@@ -91,6 +107,28 @@ inline constexpr salamander_param_decl kCpgParams[] = {
      "tonic activation added to the adductor while the network is on (> abductor: holds the body up)"},
     {"fold_retractor", SALAMANDER_PARAM_DOUBLE, "1", "0.6", 0.0, 1.0,
      "retractor activation that folds the limbs back while swimming (limbs off, body on)"},
+    {"limb_pattern", SALAMANDER_PARAM_STRING, "", "cosine", 0.0, 0.0,
+     "limb muscles from the limb phase: cosine (gain r (1 +- cos)) | burst (Eqs. 2-3 shape: "
+     "b = max(cos, 0)^3, protractor g r b, retractor g (R - r b); docs/cpg.md)"},
+    {"gain_tail", SALAMANDER_PARAM_DOUBLE, "1", "0.08", 0.0, 0.95,
+     "tail7..tail0 axial activation = gain_tail x (neck and trunk use gain_axial)"},
+    {"gain_abductor", SALAMANDER_PARAM_DOUBLE, "1", "0.4", 0.0, 0.95,
+     "burst pattern: abductor = abductor_tonic + gain_abductor r b(theta + lead)"},
+    {"gain_adductor", SALAMANDER_PARAM_DOUBLE, "1", "0.4", 0.0, 0.95,
+     "burst pattern: adductor = adductor_tonic + gain_adductor (R - r b(theta + lead))"},
+    {"fore_limb_scale", SALAMANDER_PARAM_DOUBLE, "1", "1.0", 0.0, 2.0,
+     "multiplies the rhythmic (gain) terms of the fore-limb muscles"},
+    {"hind_limb_scale", SALAMANDER_PARAM_DOUBLE, "1", "1.0", 0.0, 2.0,
+     "multiplies the rhythmic (gain) terms of the hind-limb muscles"},
+    {"gain_sidestep", SALAMANDER_PARAM_DOUBLE, "1", "0.0", 0.0, 2.0,
+     "stepping: fore-limb elbow side-step pattern s = gain_sidestep (d_left - d_right), turning-side "
+     "extensor + |s| r b, flexor + |s| (R - r b), the other elbow reversed (0 = off; docs/cpg.md)"},
+    {"sidestep_lead", SALAMANDER_PARAM_DOUBLE, "cycle", "0.08", -0.5, 0.5,
+     "fraction of a cycle by which the elbow side-step pattern leads the protractor"},
+    {"swim_abductor", SALAMANDER_PARAM_DOUBLE, "1", "-1.0", -1.0, 1.0,
+     "abductor activation of the folded limbs while swimming (< 0: abductor_tonic)"},
+    {"swim_adductor", SALAMANDER_PARAM_DOUBLE, "1", "-1.0", -1.0, 1.0,
+     "adductor activation of the folded limbs while swimming (< 0: adductor_tonic)"},
     {"feedback_kind", SALAMANDER_PARAM_STRING, "", "none", 0.0, 0.0,
      "sensory feedback: none | stretch (joint angles) | contact (foot load brakes swing)"},
     {"feedback_gain", SALAMANDER_PARAM_DOUBLE, "1/s", "0.0", 0.0, 1000.0,
