@@ -11,6 +11,9 @@ Sections (all by default; --only picks some):
            and our steps/s / MuJoCo's; ODE rows only when libode-dev is installed
   guard    accuracy of each timed setting against converged reference runs of the same trial
            (smaller integrator tolerance): COM end point, duty factors, heading over the last cycle
+  settings explored physics and integrator settings (fixed steps, looser tolerance, friction
+           transition velocity, elastic friction) on walking and trotting: speed beside the guard
+           against the default physics' references and against the setting's own converged run
 
 Only the standard library is needed for speed and profile; the guard reads the telemetry
 logs with the project's Python package (<build>/lcmtypes/python, needs numpy); the peers
@@ -33,7 +36,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-BENCH_VERSION = "2"
+BENCH_VERSION = "3"
 
 # (config name, plugin, environment); the config files live in config/trials/.
 CONFIGS = [
@@ -48,6 +51,23 @@ CONFIGS = [
 DEFAULT_REFS = ["accuracy=1e-5", "accuracy=2e-5", "accuracy=5e-6"]
 # heading goal: |default - references' mean| <= their scatter, or this when they agree closer
 HEAD_FLOOR_DEG = 0.5
+# Explored settings (section "settings"): each is timed on SETTINGS_CONFIGS and guarded against
+# the default physics' references (the foundation's physics) and against its own converged run.
+# name: (model overrides {ground key: value}, --set overrides, own converged reference overrides)
+ELASTIC = {"friction_model": "elastic", "friction_stiffness_N_m": 300.0, "friction_damping_N_s_m": 0.3}
+SETTINGS = [
+    ("default (adaptive SEE2, 1e-2)", {}, [], ["simulation.accuracy=1e-5"]),
+    ("fixed SEE1 50 us", {}, ["simulation.integrator=semi_explicit_euler", "simulation.fixed_step_s=5e-05"],
+     ["simulation.integrator=semi_explicit_euler", "simulation.fixed_step_s=1.25e-05"]),
+    ("fixed SEE2 100 us", {}, ["simulation.fixed_step_s=0.0001"], ["simulation.fixed_step_s=2.5e-05"]),
+    ("adaptive SEE2, 5e-2", {}, ["simulation.accuracy=0.05"], ["simulation.accuracy=1e-5"]),
+    ("v_t 0.03 m/s", {"transition_velocity_m_s": 0.03}, [], ["simulation.accuracy=1e-5"]),
+    ("elastic friction, adaptive", ELASTIC, [], ["simulation.accuracy=1e-5"]),
+    ("elastic friction, SEE1 250 us", ELASTIC,
+     ["simulation.integrator=semi_explicit_euler", "simulation.fixed_step_s=0.00025"],
+     ["simulation.integrator=semi_explicit_euler", "simulation.fixed_step_s=6.25e-05"]),
+]
+SETTINGS_CONFIGS = ["walking", "trotting"]
 MUJOCO_VERSION = "4.0.1"
 LIMBS = ("lf", "rf", "lh", "rh")
 
@@ -156,12 +176,15 @@ class Bench:
     def model_args(self):
         return ["--model", self.model_file] if self.model_file else []
 
-    def run_sim(self, cfg, duration, log=None, sets=(), summary=None, pin=True, timeout=None):
+    def run_sim(self, cfg, duration, log=None, sets=(), summary=None, pin=True, timeout=None, model=None):
         summary = summary or os.path.join(self.work, "summary.json")
-        if os.path.exists(summary):
-            os.remove(summary)
-        cmd = (self.pin if pin else []) + [self.sim, "--config", self.config_path(cfg)] + self.model_args() + [
-            "--duration", f"{duration:g}", "--quiet", "--summary-json", summary]
+        timing = os.path.join(self.work, "timing.json")
+        for f in (summary, timing):
+            if os.path.exists(f):
+                os.remove(f)
+        margs = ["--model", model] if model else self.model_args()
+        cmd = (self.pin if pin else []) + [self.sim, "--config", self.config_path(cfg)] + margs + [
+            "--duration", f"{duration:g}", "--quiet", "--summary-json", summary, "--timing-json", timing]
         for s in sets:
             cmd += ["--set", s]
         if log:
@@ -178,6 +201,11 @@ class Bench:
         except (OSError, ValueError):
             j = None
         r["summary"] = j
+        try:
+            with open(timing) as fh:
+                r["timing"] = json.load(fh)
+        except (OSError, ValueError):
+            r["timing"] = None
         if j:
             r["status"] = j.get("status", "?")
             r["rtf"] = j.get("real_time_factor")
@@ -265,6 +293,14 @@ class Bench:
                       "wall_process_s": med_min_max([r["wall_process_s"] for r in rs]),
                       "log_MB": med_min_max([r.get("log_bytes", 0) / 1e6 for r in rs]) if mode == "on" else None,
                       "sim_time_s": [r["sim_time_s"] for r in rs], "n": len(rs),
+                      "controller_us_per_tick": med_min_max([r["timing"]["controller_us_per_tick"] for r in rs
+                                                             if r.get("timing")]),
+                      "controller_share_pct": med_min_max([100 * r["timing"]["controller_share"] for r in rs
+                                                           if r.get("timing")]),
+                      "integrator_steps_per_tick": med_min_max([r["timing"]["integrator_steps"] * dt / r["sim_time_s"]
+                                                                for r in rs if r.get("timing") and r["sim_time_s"]]),
+                      "realizations_per_tick": med_min_max([r["timing"]["realizations"] * dt / r["sim_time_s"]
+                                                            for r in rs if r.get("timing") and r["sim_time_s"]]),
                       "summary": rs[0]["summary"], "stderr": rs[0]["stderr"]}
                 # a trial that stops early (diverged) still times what it ran
                 if not rtf:
@@ -295,6 +331,11 @@ class Bench:
             res["log_invariant"] = bool(s_off and s_on and all(s_off.get(k) == s_on.get(k) for k in keys))
             say(f"   {'':13s} logging overhead (per-pair wall on/off - 1): {fmt_mmm(res['log_overhead'], '{:+.1f}')} %;"
                 f" summary identical with and without --log: {'yes' if res['log_invariant'] else 'NO'}")
+            off = res["off"]
+            say(f"   {'':13s} controller ({plugin}): {fmt_mmm(off['controller_us_per_tick'], '{:.1f}')} us per tick "
+                f"inside Step(), {fmt_mmm(off['controller_share_pct'], '{:.2f}')} % of the trial; integrator "
+                f"{fmt_mmm(off['integrator_steps_per_tick'], '{:.1f}')} steps and "
+                f"{fmt_mmm(off['realizations_per_tick'], '{:.1f}')} realizations per tick")
             self.results["speed"][name] = res
             if a.smoke:
                 for mode in ("off", "on"):
@@ -309,6 +350,33 @@ class Bench:
         if not self.results["speed"]:
             say("   no config could be run")
             self.problems.append("no speed row")
+        self.controller_cost()
+
+    def controller_cost(self):
+        """The CPG plugin's cost against the prescribed plugin's in the same environment: time inside
+        the controller's Step() per tick and its share of the trial (medians of the log-off runs);
+        the extra = (cpg - prescribed) us per tick over the prescribed trial's us per tick."""
+        sp = self.results["speed"]
+        rows = []
+        for pres, cpg in (("walking", "cpg-walking"), ("swimming", "cpg-swimming")):
+            if pres not in sp or cpg not in sp:
+                continue
+            a_, b_ = sp[pres]["off"], sp[cpg]["off"]
+            if not (a_["controller_us_per_tick"] and b_["controller_us_per_tick"] and a_["us_per_step"]):
+                continue
+            extra = 100 * (b_["controller_us_per_tick"][0] - a_["controller_us_per_tick"][0]) / a_["us_per_step"]
+            rows.append({"prescribed": pres, "cpg": cpg, "prescribed_us": a_["controller_us_per_tick"][0],
+                         "cpg_us": b_["controller_us_per_tick"][0],
+                         "prescribed_share_pct": a_["controller_share_pct"][0],
+                         "cpg_share_pct": b_["controller_share_pct"][0], "extra_pct": extra})
+        self.results["controller_cost"] = rows
+        if rows:
+            say("   controller cost, cpg vs prescribed (medians, log off; extra = the cpg's additional us per tick "
+                "over the prescribed trial's us per tick; target <= 10 %):")
+            for r in rows:
+                say(f"   {r['cpg']:13s} {r['cpg_us']:.1f} us/tick ({r['cpg_share_pct']:.2f} % of its trial) vs "
+                    f"{r['prescribed']} {r['prescribed_us']:.1f} us/tick ({r['prescribed_share_pct']:.2f} %): "
+                    f"extra {r['extra_pct']:+.2f} % {'ok' if r['extra_pct'] <= 10 else 'NO'}")
 
     # ---------------------------------------------------------------------- log reading
     def pylog(self):
@@ -376,8 +444,9 @@ class Bench:
         return d
 
     # ----------------------------------------------------------------------------- guard
-    def ref_cache_key(self, name, duration, sets):
-        files = [self.config_path(name), self.model_file or os.path.join(ROOT, "config", "model", "salamander.yaml")]
+    def ref_cache_key(self, name, duration, sets, model=None):
+        files = [self.config_path(name), model or self.model_file or
+                 os.path.join(ROOT, "config", "model", "salamander.yaml")]
         # contents only (the snapshot's path changes from run to run)
         h = hashlib.sha256()
         for f in files:
@@ -402,10 +471,10 @@ class Bench:
                 f["log_error"] = str(e)
         return f
 
-    def reference(self, name, duration, ref):
+    def reference(self, name, duration, ref, model=None):
         sets = [kv if "." in kv.split("=")[0] else "simulation." + kv for kv in ref.split(",")]
         cache_dir = os.path.join(self.build, "bench-cache")
-        key = self.ref_cache_key(name, duration, sets)
+        key = self.ref_cache_key(name, duration, sets, model)
         cpath = os.path.join(cache_dir, f"ref-{name}-{key[:32]}.json")
         if not self.a.no_cache and os.path.exists(cpath):
             with open(cpath) as fh:
@@ -414,7 +483,7 @@ class Bench:
                 f["cached"] = True
                 return f
         log = os.path.join(self.work, "ref.lcmlog")
-        r = self.run_sim(name, duration, log=log, sets=sets)
+        r = self.run_sim(name, duration, log=log, sets=sets, model=model)
         f = self.facts_of_run(r, log)
         f["sets"] = sets
         if os.path.exists(log):
@@ -565,6 +634,76 @@ class Bench:
         if g["notes"]:
             s += "; " + "; ".join(g["notes"])
         return s
+
+    # -------------------------------------------------------------------------- settings
+    def model_variant(self, overrides):
+        """A copy of the model snapshot with keys of its ground: section replaced or added."""
+        if not overrides:
+            return self.model_file
+        src = self.model_file or os.path.join(ROOT, "config", "model", "salamander.yaml")
+        with open(src) as fh:
+            text = fh.read()
+        for k, v in overrides.items():
+            new, n = re.subn(r"(\n  %s:\s*)[^\n#]+" % re.escape(k), r"\g<1>%s " % v, text)
+            if n == 0:
+                new, n = re.subn(r"(\nground:\n)", r"\g<1>  %s: %s\n" % (k, v), text)
+            if n != 1:
+                raise RuntimeError(f"model variant: cannot set ground.{k} in {src}")
+            text = new
+        tag = hashlib.sha256(json.dumps(overrides, sort_keys=True).encode()).hexdigest()[:12]
+        path = os.path.join(self.inputs, f"model-{tag}.yaml")
+        with open(path, "w") as fh:
+            fh.write(text)
+        return path
+
+    def section_settings(self):
+        """Explored physics/integrator settings: speed (median of --runs, log on) beside the
+        guard against the default physics' converged references and against the setting's own
+        converged run."""
+        a = self.a
+        refs = a.ref or DEFAULT_REFS
+        dur = a.guard_duration or a.duration
+        say(f"\n== 5. explored settings: {a.duration:g} s trials, {a.runs} run(s) each, log on; guard vs the "
+            f"default physics' references ({', '.join(refs)}) and vs the setting's own converged run "
+            f"(goals as in section 4)")
+        out = {}
+        for name in SETTINGS_CONFIGS:
+            if not os.path.exists(self.config_path(name)):
+                say(f"   {name}: missing config -- skipped")
+                continue
+            base = []
+            for ref in refs:
+                f = self.reference(name, dur, ref)
+                f["ref"] = ref
+                base.append(f)
+            for label, model_over, sets, own in SETTINGS:
+                model = self.model_variant(model_over)
+                runs, first = [], None
+                for i in range(a.runs):
+                    log = os.path.join(self.work, "setting.lcmlog")
+                    r = self.run_sim(name, a.duration, log=log if i == 0 else None, sets=sets, model=model)
+                    runs.append(r)
+                    if i == 0:
+                        first = self.facts_of_run(r, log)
+                        if os.path.exists(log):
+                            os.remove(log)
+                rtf = med_min_max([r["rtf"] for r in runs if r["rtf"]])
+                g_found = self.guard_numbers(first, base) if a.duration == dur else None
+                own_ref = self.reference(name, dur, ",".join(own), model=model)
+                own_ref["ref"] = ",".join(own)
+                g_own = self.guard_numbers(first, [own_ref]) if a.duration == dur else None
+                row = {"config": name, "setting": label, "model": model_over, "sets": sets, "rtf": rtf,
+                       "status": first["status"], "guard_default_physics": g_found, "guard_own": g_own,
+                       "own_reference": own}
+                out.setdefault(name, []).append(row)
+                gt = self.guard_text(g_found, short=True) if g_found else "n/a"
+                go = (f"dCOM {g_own['dcom_pct']:.1f} %{' ok' if g_own['ok']['dcom'] else ' NO'} | dduty "
+                      f"{g_own['dduty_pts']:.1f} pts{' ok' if g_own['ok']['dduty'] else ' NO'}"
+                      if g_own and g_own["dcom_pct"] is not None and g_own["dduty_pts"] is not None else "n/a")
+                say(f"   {name:9s} {label:30s} RTF {fmt_mmm(rtf, '{:.2f}'):24s} {first['status']:8s}")
+                say(f"   {'':9s} {'':30s} vs default physics: {gt}")
+                say(f"   {'':9s} {'':30s} vs its own converged run: {go}")
+        self.results["explored_settings"] = out
 
     # --------------------------------------------------------------------------- profile
     def section_profile(self):
@@ -949,7 +1088,7 @@ def main():
                          "exits 1 if one is missing or a trial failed (the ctest 'bench')")
     ap.add_argument("--configs", default=None, help="comma-separated config names (default: " +
                     ",".join(c[0] for c in CONFIGS) + ")")
-    ap.add_argument("--only", default=None, help="comma-separated sections: speed,profile,peers,guard (default all)")
+    ap.add_argument("--only", default=None, help="comma-separated sections: speed,profile,peers,guard,settings (default all)")
     ap.add_argument("--cpu", type=int, default=1, help="core for taskset -c (default 1; -1: no pinning)")
     ap.add_argument("--profile-duration", type=float, default=0.2, help="simulated seconds under callgrind (0.2)")
     ap.add_argument("--ref", action="append", default=None,
@@ -982,7 +1121,7 @@ def main():
     a.peer_seconds = a.peer_seconds or a.duration
     a.build_dir = os.path.abspath(a.build_dir or default_build_dir())
     a.venv = os.path.abspath(a.venv)
-    sections = (a.only or "speed,profile,peers,guard").split(",")
+    sections = (a.only or "speed,profile,peers,guard,settings").split(",")
     say(f"== libsalamander benchmark ({git_line()}), {time.strftime('%Y-%m-%d %H:%M:%S')}")
     say(f"   machine: {machine_line()}")
     sim = os.path.join(a.build_dir, "tools", "salamander-sim")
@@ -1025,6 +1164,9 @@ def main():
         if "guard" in sections:
             b.section_guard()
             b.check_binaries("after the guard section")
+        if "settings" in sections:
+            b.section_settings()
+            b.check_binaries("after the settings section")
         if "speed" in sections and not a.smoke:
             b.section_summary()
     finally:

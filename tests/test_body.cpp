@@ -554,9 +554,8 @@ const Stance& Settled() {
 
 // Creep speed (m/s) of the COM under a horizontal push F on trunk2, ramped over 0.3 s (a step
 // rocks the body on its compliant legs), averaged over the last 0.5 s of `push_s`.
-double CreepSpeed(double transition_velocity, double F, double push_s) {
-  ModelParams model = Model();
-  model.transition_velocity = transition_velocity;
+double CreepSpeed(const ModelParams& model, double F, double push_s) {
+  const double transition_velocity = model.transition_velocity;
   Simulation sim(model, Settings(Environment::kGround, true));
   sim.RestoreState(Settled().state);
   const int ticks = static_cast<int>(std::lround(push_s / sim.control_step_s()));
@@ -579,6 +578,73 @@ double CreepSpeed(double transition_velocity, double F, double push_s) {
             << (x_mid - x0) / (t_mid - t0) * 1e3 << ", " << (s.com_m[0] - x_mid) / (s.time_s - t_mid) * 1e3
             << ")\n";
   return v;
+}
+
+double CreepSpeed(double transition_velocity, double F, double push_s) {
+  ModelParams model = Model();
+  model.transition_velocity = transition_velocity;
+  return CreepSpeed(model, F, push_s);
+}
+
+// The elastic friction option (ground.friction_model: elastic): a spring-damper to a ground
+// anchor per contact, capped at mu F_n; the anchor slides when the cap is reached.
+ModelParams ElasticModel() {
+  ModelParams m = Model();
+  m.friction_model = "elastic";
+  m.friction_stiffness = 300;
+  m.friction_damping = 0.3;
+  return m;
+}
+
+TEST(Friction, ElasticHoldsBelowTheLimitWithoutCreep) {
+  const Stance& st = Settled();
+  const double F = 0.3 * st.limit_N;
+  const double regularised_bound = Model().transition_velocity * F / st.limit_N;
+  const double v = CreepSpeed(ElasticModel(), F, 1.5);
+  Margin("elastic_creep_over_regularised_bound", v / regularised_bound);
+  // The springs take the load within a few mm of travel, then the body stands still.
+  EXPECT_LT(std::abs(v), 0.02 * regularised_bound);
+}
+
+TEST(Friction, ElasticSlidesAboveTheLimitAtTheCoulombRate) {
+  const Stance& st = Settled();
+  const double F = 2.0 * st.limit_N;
+  Simulation sim(ElasticModel(), Settings(Environment::kGround, true));
+  sim.RestoreState(st.state);
+  sim.SetExternalForce("trunk2", {F, 0, 0});
+  for (int k = 0; k < 50; ++k) sim.Step();
+  const Sample a = sim.CurrentSample();
+  double feet_sum = 0;
+  const int n = 200;
+  for (int k = 0; k < n; ++k) {
+    sim.Step();
+    for (double f : sim.CurrentSample().foot_force_N) feet_sum += f;
+  }
+  const Sample b = sim.CurrentSample();
+  const double dt = b.time_s - a.time_s;
+  const double acc = (b.com_velocity_m_s[0] - a.com_velocity_m_s[0]) / dt;
+  const double az = (b.com_velocity_m_s[2] - a.com_velocity_m_s[2]) / dt;
+  const double feet = feet_sum / n, total = st.m * (kG + az);
+  const double friction = Model().foot_friction * feet + Model().tail_friction * (total - feet);
+  const double expected = (F - friction) / st.m;
+  std::cout << "elastic: F " << F << " N; a " << acc << " m/s^2; (F - friction)/m " << expected << "\n";
+  Margin("elastic_sliding_accel_ratio", acc / expected);
+  EXPECT_NEAR(acc / expected, 1.0, 0.10);
+}
+
+TEST(Friction, ElasticAnchorsAreSavedAndRestoredBitIdentically) {
+  Simulation a(ElasticModel(), Settings(Environment::kGround, true));
+  a.RestoreState(Settled().state);
+  a.SetExternalForce("trunk2", {0.5 * Settled().limit_N, 0, 0});
+  a.RunUntil(a.time_s() + 0.1);
+  const std::string mid = a.SaveState();
+  EXPECT_NE(mid.find("anchors 24"), std::string::npos);
+  a.RunUntil(a.time_s() + 0.1);
+  Simulation b(ElasticModel(), Settings(Environment::kGround, true));
+  b.RestoreState(mid);
+  b.SetExternalForce("trunk2", {0.5 * Settled().limit_N, 0, 0});
+  b.RunUntil(b.time_s() + 0.1);
+  EXPECT_EQ(a.SaveState(), b.SaveState());
 }
 
 TEST(Friction, CreepBelowTheLimitScalesWithTransitionVelocity) {

@@ -414,6 +414,26 @@ TEST(Metrics, LeftTurnIsPositiveAndUnwrapped) {
   EXPECT_GT(m.heading_change_deg, 180.0);  // 272 deg, not -88
 }
 
+TEST(Metrics, EarlyJitterDoesNotChangeTheBranch) {
+  // Two seconds of tiny displacements in scattered directions (a rhythm growing in), then a
+  // straight walk at -13 deg with the body pointing that way: -13, not +347.
+  const double dir = -13 * kPi / 180;
+  const std::vector<Sample> s = MakeTrial(1e-3, 5001, [&](Sample& x, int, double t) {
+    if (t < 2.0) {
+      const double a = 2.6 * std::floor(t / 0.5);  // a new direction every cycle
+      x.com_m = {1e-4 * std::cos(a) * (t - 0.5 * std::floor(t / 0.5)),
+                 1e-4 * std::sin(a) * (t - 0.5 * std::floor(t / 0.5)), 0.01};
+      x.heading_rad = 0;
+    } else {
+      x.com_m = {0.05 * (t - 2) * std::cos(dir), 0.05 * (t - 2) * std::sin(dir), 0.01};
+      x.heading_rad = dir;
+    }
+    x.foot_down = {1, 1, 1, 1};
+  });
+  const Metrics m = ComputeMetrics(s, WalkOptions());
+  EXPECT_NEAR(m.heading_change_deg, -13.0, 1e-6);
+}
+
 TEST(Metrics, RightTurnIsNegative) {
   const Metrics m = ComputeMetrics(MakeCircle(-1.0), WalkOptions());
   EXPECT_NEAR(m.heading_change_deg, -4.75 * kDeg, 1e-6);

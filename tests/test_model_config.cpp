@@ -131,6 +131,38 @@ TEST_F(BadModel, UnknownKey) {
                  {"unknown key 'extras' at the top level"});
 }
 
+TEST_F(BadModel, FrictionModel) {
+  const std::string v =
+      ReplaceOnce(text_, "  friction_model: regularised\n", "  friction_model: sticky\n");
+  ExpectRejected("friction_model_value", v, LineOf(v, "friction_model"),
+                 {"ground.friction_model", "'sticky'", "expected 'regularised' or 'elastic'"});
+  // The elastic model needs its spring and damper (model files have no defaults).
+  const std::string w =
+      ReplaceOnce(text_, "  friction_model: regularised\n",
+                  "  friction_model: elastic\n  friction_damping_N_s_m: 0.3\n");
+  ExpectRejected("friction_elastic_missing", w, LineOf(w, "ground:"),
+                 {"missing key 'ground.friction_stiffness_N_m'"});
+}
+
+TEST_F(BadModel, ElasticFrictionKeysAreRead) {
+  const std::string v = ReplaceOnce(
+      text_, "  friction_model: regularised\n",
+      "  friction_model: elastic\n  friction_stiffness_N_m: 300\n  friction_damping_N_s_m: 0.3\n");
+  const std::string path = (dir_ / "elastic.yaml").string();
+  {
+    std::ofstream out(path);
+    out << v;
+  }
+  const ModelParams p = LoadModelFile(path);
+  EXPECT_EQ(p.friction_model, "elastic");
+  EXPECT_DOUBLE_EQ(p.friction_stiffness, 300);
+  EXPECT_DOUBLE_EQ(p.friction_damping, 0.3);
+  EXPECT_EQ(LoadModelFile(kModelPath).friction_model, "regularised");
+  // Like every model key, friction_model has no default.
+  const std::string w = ReplaceOnce(text_, "  friction_model: regularised\n", "");
+  ExpectRejected("friction_model_missing", w, LineOf(w, "ground:"), {"missing key 'ground.friction_model'"});
+}
+
 TEST_F(BadModel, MissingKey) {
   // A flow map: the error is on the segment's line.
   const std::string v = ReplaceOnce(text_, ", width_mm: 21.5}", "}");

@@ -86,6 +86,10 @@ ground:
   foot_friction: 1.0
   tail_friction: 0.2
   transition_velocity_m_s: 0.01
+  # regularised (above) or elastic: a spring-damper to a ground anchor per contact, capped at
+  # mu F_n, the anchor sliding when the cap is reached (no creep; then also give
+  # friction_stiffness_N_m and friction_damping_N_s_m). Explored for speed: docs/performance.md.
+  friction_model: regularised
   # A foot is down when its normal force exceeds this share of body weight (DESIGN 10a).
   foot_down_threshold_body_weight: 0.02
 

@@ -46,6 +46,8 @@ Runs one trial of the salamander model and prints a summary.
   --duration S           simulated seconds (overrides trial.duration_s)
   --seed N               seed (overrides trial.seed)
   --summary-json FILE    write the summary as JSON (stable keys)
+  --timing-json FILE     write the wall-clock figures as JSON: trial wall time, time inside
+                         the controller, integrator steps, attempts and realizations
   --lcm-url URL          publish telemetry to an LCM URL (udpm://, file://...?mode=w, memq://)
   --log FILE             write an LCM log directly (event time = simulated microseconds)
   --realtime R           pace the trial at R x wall time (for live viewing)
@@ -76,7 +78,7 @@ failed; 130/143 interrupted by SIGINT/SIGTERM.
 )";
 
 struct Args {
-  std::string config, model = "model/salamander", controller, summary_json, lcm_url, log,
+  std::string config, model = "model/salamander", controller, summary_json, timing_json, lcm_url, log,
                       snapshot, resume;
   std::vector<std::string> sets;
   double duration = -1, realtime = 0, snapshot_at = -1;
@@ -127,6 +129,7 @@ Args Parse(int argc, char** argv, bool* done) {
       if (v.empty() || *end || s < 0) Usage("--seed: expected a non-negative integer, found '" + v + "'");
       a.seed = s;
     } else if (f == "--summary-json") a.summary_json = value();
+    else if (f == "--timing-json") a.timing_json = value();
     else if (f == "--lcm-url") a.lcm_url = value();
     else if (f == "--log") a.log = value();
     else if (f == "--realtime") {
@@ -150,6 +153,10 @@ void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
   std::printf("status: %s%s%s\n", r.status.c_str(), r.diagnosis.empty() ? "" : " — ", r.diagnosis.c_str());
   std::printf("simulated %.3f s in %.3f s wall: real-time factor %.2f (%lld integrator steps)\n",
               r.sim_time_s, r.wall_s, r.real_time_factor, static_cast<long long>(r.integrator_steps));
+  std::printf("integrator work: %lld steps attempted (%lld failed the error test), %lld realizations\n",
+              static_cast<long long>(r.integrator.attempts),
+              static_cast<long long>(r.integrator.error_test_failures),
+              static_cast<long long>(r.integrator.realizations));
   if (!r.samples.empty()) {
     const Sample& f = r.samples.back();
     std::printf("final state: t %.3f s; COM (%.4f, %.4f, %.4f) m; heading %.1f deg; belly clearance %.2f mm;"
@@ -300,6 +307,25 @@ int Run(int argc, char** argv) {
     std::ofstream out(a.summary_json);
     out << MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor) << "\n";
     if (!out) throw std::runtime_error("cannot write --summary-json '" + a.summary_json + "'");
+  }
+  if (!a.timing_json.empty()) {
+    std::ofstream out(a.timing_json);
+    char buf[512];
+    const double ticks = r.sim_time_s / cfg.sim.control_step_s;
+    std::snprintf(buf, sizeof buf,
+                  "{\n  \"sim_time_s\": %.17g,\n  \"trial_wall_s\": %.17g,\n  \"real_time_factor\": %.17g,\n"
+                  "  \"controller_wall_s\": %.17g,\n  \"controller_share\": %.17g,\n"
+                  "  \"controller_us_per_tick\": %.17g,\n  \"integrator_steps\": %lld,\n"
+                  "  \"integrator_attempts\": %lld,\n  \"integrator_error_test_failures\": %lld,\n"
+                  "  \"realizations\": %lld\n}\n",
+                  r.sim_time_s, r.wall_s, r.real_time_factor, r.controller_wall_s,
+                  r.wall_s > 0 ? r.controller_wall_s / r.wall_s : 0.0,
+                  ticks > 0 ? 1e6 * r.controller_wall_s / ticks : 0.0,
+                  static_cast<long long>(r.integrator.steps), static_cast<long long>(r.integrator.attempts),
+                  static_cast<long long>(r.integrator.error_test_failures),
+                  static_cast<long long>(r.integrator.realizations));
+    out << buf;
+    if (!out) throw std::runtime_error("cannot write --timing-json '" + a.timing_json + "'");
   }
   if (r.status == "interrupted") return 128 + static_cast<int>(g_signal ? g_signal : SIGINT);
   if (r.status != "ok") {

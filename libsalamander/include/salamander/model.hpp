@@ -58,7 +58,12 @@ struct ModelParams {
   double contact_stiffness = 0;    ///< N/m^1.5
   double contact_dissipation = 0;  ///< s/m
   double foot_friction = 0, tail_friction = 0;
-  double transition_velocity = 0;  ///< m/s
+  double transition_velocity = 0;  ///< m/s (regularised friction)
+  /// Tangential contact model: "regularised" (viscous below transition_velocity) or "elastic"
+  /// (a spring-damper to a ground anchor that slides when the force reaches mu F_n).
+  std::string friction_model = "regularised";
+  double friction_stiffness = 0;  ///< N/m (elastic)
+  double friction_damping = 0;    ///< N s/m (elastic)
   double foot_down_threshold_bw = 0;  ///< share of body weight
   // Water.
   double water_density = 0;  ///< kg/m^3

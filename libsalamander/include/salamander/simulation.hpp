@@ -47,6 +47,12 @@ class DivergenceError : public std::runtime_error {
 };
 
 /// The simulated salamander.
+/// Work done by the integrator: steps taken and attempted (rejected ones failed the error test),
+/// and evaluations of the system (each a realisation up to accelerations).
+struct IntegratorStats {
+  int64_t steps = 0, attempts = 0, realizations = 0, error_test_failures = 0;
+};
+
 class Simulation {
  public:
   /// Builds the Simbody system and places the animal in its rest posture, standing.
@@ -131,6 +137,8 @@ class Simulation {
   std::string Describe() const;
   /// Integrator steps taken so far.
   int64_t integrator_steps() const;
+  /// Integrator work so far (since the last initialisation).
+  IntegratorStats integrator_stats() const;
 
   struct Impl;
 

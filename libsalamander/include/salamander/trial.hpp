@@ -97,6 +97,8 @@ struct TrialResult {
   double wall_s = 0;
   double real_time_factor = 0;
   int64_t integrator_steps = 0;
+  IntegratorStats integrator{};  ///< the trial's integrator work
+  double controller_wall_s = 0;  ///< wall time inside the controller's Step() (sensors included)
   Metrics metrics{};
   bool has_metrics = false;
   std::vector<Sample> samples;

@@ -98,12 +98,20 @@ double HeadingRad(const std::vector<Sample>& s, double t_end, double period) {
     }
   }
   if (std::isnan(dirs.back())) return kNaN;  // no locomotion over the last cycle
-  double unwrapped = kNaN;
-  for (double a : dirs) {
-    if (std::isnan(a)) continue;  // a cycle without displacement keeps the previous direction
-    unwrapped = std::isnan(unwrapped) ? a : unwrapped + std::remainder(a - unwrapped, 2 * kPi);
+  // The branch (multiple of 360 deg) is the one nearest the body's own heading at t_end, which
+  // the simulator unwraps every control step: a body that turned 270 deg left reports +270.
+  // (Unwrapping the travel directions cycle by cycle went wrong when early cycles barely moved
+  // and pointed anywhere: -13 deg came out as +347.)
+  const double body = s[IndexAt(s, t_end)].heading_rad;
+  if (!std::isfinite(body)) {
+    double unwrapped = kNaN;
+    for (double a : dirs) {
+      if (std::isnan(a)) continue;
+      unwrapped = std::isnan(unwrapped) ? a : unwrapped + std::remainder(a - unwrapped, 2 * kPi);
+    }
+    return unwrapped;
   }
-  return unwrapped;
+  return body + std::remainder(dirs.back() - body, 2 * kPi);
 }
 
 }  // namespace

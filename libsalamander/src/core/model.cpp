@@ -184,12 +184,21 @@ ModelParams LoadModel(const ConfigNode& root) {
 
   ConfigNode g = root["ground"];
   g.CheckKeys({"stiffness_N_m1_5", "dissipation_s_m", "foot_friction", "tail_friction",
-               "transition_velocity_m_s", "foot_down_threshold_body_weight"});
+               "transition_velocity_m_s", "foot_down_threshold_body_weight", "friction_model",
+               "friction_stiffness_N_m", "friction_damping_N_s_m"});
   p.contact_stiffness = Positive(g, "stiffness_N_m1_5");
   p.contact_dissipation = NonNegative(g, "dissipation_s_m");
   p.foot_friction = NonNegative(g, "foot_friction");
   p.tail_friction = NonNegative(g, "tail_friction");
   p.transition_velocity = Positive(g, "transition_velocity_m_s");
+  p.friction_model = g["friction_model"].AsString();
+  if (p.friction_model != "regularised" && p.friction_model != "elastic")
+    g["friction_model"].Fail("key 'ground.friction_model': '" + p.friction_model +
+                             "'; expected 'regularised' or 'elastic'");
+  if (p.friction_model == "elastic") {
+    p.friction_stiffness = Positive(g, "friction_stiffness_N_m");
+    p.friction_damping = NonNegative(g, "friction_damping_N_s_m");
+  }
   p.foot_down_threshold_bw = Positive(g, "foot_down_threshold_body_weight");
 
   ConfigNode w = root["water"];

@@ -66,12 +66,12 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   sim.CheckKeys({"integrator", "accuracy", "max_step_s", "fixed_step_s", "min_step_s", "max_steps_per_tick"});
   c.sim.integrator.method = sim.GetString("integrator", c.sim.integrator.method);
   {
-    const std::vector<std::string> known = {"semi_explicit_euler2", "rk_merson", "rk3", "cpodes", "verlet"};
+    const std::vector<std::string> known = {"semi_explicit_euler2", "semi_explicit_euler", "rk_merson", "rk3", "cpodes", "verlet"};
     bool ok = false;
     for (const auto& k : known) ok |= k == c.sim.integrator.method;
     if (!ok)
       sim["integrator"].Fail("key 'simulation.integrator': unknown integrator '" + c.sim.integrator.method +
-                             "'; known: semi_explicit_euler2, rk_merson, rk3, cpodes, verlet");
+                             "'; known: semi_explicit_euler2, semi_explicit_euler, rk_merson, rk3, cpodes, verlet");
   }
   c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
                                                   : sim.GetDouble("accuracy", c.sim.integrator.accuracy);

@@ -53,6 +53,7 @@ struct JointInfo {
   std::string name;
   MobilizedBodyIndex mobod;
   int qi = 0;             // which q of the mobilizer
+  int q = -1, u = -1;     // its index in the system's q and u (set once the model is realized)
   double sign = 1;        // angle = offset + sign * q
   double offset = 0;
   double rest = 0;
@@ -85,6 +86,7 @@ class ModelForces : public Force::Custom::Implementation {
                  Vector& mobility_forces) const override;
   Real calcPotentialEnergy(const State&) const override { return 0; }
   void realizeTopology(State& s) const override;
+  void realizeVelocity(const State& s) const override;
 
  private:
   Simulation::Impl* sim_;
@@ -106,6 +108,8 @@ struct Simulation::Impl {
                            segment_names = SegmentNames();
   std::map<std::string, size_t> muscle_index, joint_index, segment_index;
   mutable DiscreteVariableIndex act_var;
+  mutable DiscreteVariableIndex anchor_var;  // elastic friction: ground anchor (x, y) per contact
+  bool elastic = false;
   std::vector<Vec3> external_force;  // per segment
   double total_mass = 0;
   State state;
@@ -135,10 +139,11 @@ struct Simulation::Impl {
     return Value<Vector>::downcast(s.getDiscreteVariable(force_subsys(), act_var)).get();
   }
   double Angle(const State& s, const JointInfo& j) const {
-    return j.offset + j.sign * matter.getMobilizedBody(j.mobod).getOneQ(s, j.qi);
+    return j.offset + j.sign * s.getQ()[j.q];
   }
-  double Rate(const State& s, const JointInfo& j) const {
-    return j.sign * matter.getMobilizedBody(j.mobod).getOneU(s, j.qi);
+  double Rate(const State& s, const JointInfo& j) const { return j.sign * s.getU()[j.u]; }
+  const Vector& Anchors(const State& s) const {
+    return Value<Vector>::downcast(s.getDiscreteVariable(force_subsys(), anchor_var)).get();
   }
   // Net muscle-pair (or passive spring) torque in the joint's angle sense.
   double MuscleTorque(const State& s, const Vector& E, const JointInfo& j) const {
@@ -162,7 +167,8 @@ struct Simulation::Impl {
     return p;
   }
   // Contact of one sphere with the ground plane z = 0: force on the body at the contact point.
-  bool ContactForce(const State& s, const ContactPoint& c, Vec3* point, Vec3* force) const {
+  bool ContactForce(const State& s, size_t ci, Vec3* point, Vec3* force) const {
+    const ContactPoint& c = contacts[ci];
     const MobilizedBody& b = matter.getMobilizedBody(c.body);
     const Vec3 p = b.findStationLocationInGround(s, c.centre);
     const double depth = c.radius - p[2];
@@ -172,10 +178,26 @@ struct Simulation::Impl {
     const double fn = std::max(0.0, model.contact_stiffness * std::pow(depth, 1.5) *
                                         (1 - 1.5 * model.contact_dissipation * v[2]));
     Vec3 f(0, 0, fn);
-    const double vt = std::sqrt(v[0] * v[0] + v[1] * v[1]);
-    const double scale = c.mu * fn / std::max(vt, model.transition_velocity);
-    f[0] = -scale * v[0];
-    f[1] = -scale * v[1];
+    if (elastic) {
+      // Spring-damper to the anchor, capped at mu F_n (the anchor slides after the step).
+      const Vector& A = Anchors(s);
+      const double ax = std::isfinite(A[2 * ci]) ? A[2 * ci] : cp[0];
+      const double ay = std::isfinite(A[2 * ci + 1]) ? A[2 * ci + 1] : cp[1];
+      double fx = -model.friction_stiffness * (cp[0] - ax) - model.friction_damping * v[0];
+      double fy = -model.friction_stiffness * (cp[1] - ay) - model.friction_damping * v[1];
+      const double ft = std::sqrt(fx * fx + fy * fy), lim = c.mu * fn;
+      if (ft > lim) {
+        fx *= lim / ft;
+        fy *= lim / ft;
+      }
+      f[0] = fx;
+      f[1] = fy;
+    } else {
+      const double vt = std::sqrt(v[0] * v[0] + v[1] * v[1]);
+      const double scale = c.mu * fn / std::max(vt, model.transition_velocity);
+      f[0] = -scale * v[0];
+      f[1] = -scale * v[1];
+    }
     *point = cp;
     *force = f;
     return true;
@@ -231,6 +253,37 @@ struct Simulation::Impl {
 void ModelForces::realizeTopology(State& s) const {
   sim_->act_var = s.allocateDiscreteVariable(sim_->force_subsys(), Stage::Dynamics,
                                              new Value<Vector>(Vector(52, 0.0)));
+  const int n = static_cast<int>(2 * sim_->contacts.size());
+  sim_->anchor_var = s.allocateAutoUpdateDiscreteVariable(
+      sim_->force_subsys(), Stage::Dynamics, new Value<Vector>(Vector(n, NaN)), Stage::Velocity);
+}
+
+void ModelForces::realizeVelocity(const State& s) const {
+  const Simulation::Impl& m = *sim_;
+  if (!m.elastic) return;
+  // The anchors after this step: where the contact sticks, unchanged; where the spring exceeds
+  // mu F_n, moved towards the contact point until it holds exactly mu F_n; off the ground, none.
+  const Vector& A = m.Anchors(s);
+  Vector& next = Value<Vector>::updDowncast(
+                     s.updDiscreteVarUpdateValue(m.force_subsys(), m.anchor_var)).upd();
+  for (size_t ci = 0; ci < m.contacts.size(); ++ci) {
+    const int ix = static_cast<int>(2 * ci), iy = ix + 1;
+    Vec3 p, f;
+    if (m.settings.environment != Environment::kGround || !m.ContactForce(s, ci, &p, &f)) {
+      next[ix] = next[iy] = NaN;
+      continue;
+    }
+    double ax = std::isfinite(A[ix]) ? A[ix] : p[0], ay = std::isfinite(A[iy]) ? A[iy] : p[1];
+    const double dx = p[0] - ax, dy = p[1] - ay, d = std::sqrt(dx * dx + dy * dy);
+    const double dmax = m.contacts[ci].mu * f[2] / m.model.friction_stiffness;
+    if (d > dmax) {
+      ax = p[0] - dx * dmax / d;
+      ay = p[1] - dy * dmax / d;
+    }
+    next[ix] = ax;
+    next[iy] = ay;
+  }
+  s.markDiscreteVarUpdateValueRealized(m.force_subsys(), m.anchor_var);
 }
 
 void ModelForces::calcForce(const State& s, Vector_<SpatialVec>& body_forces, Vector_<Vec3>&,
@@ -240,12 +293,13 @@ void ModelForces::calcForce(const State& s, Vector_<SpatialVec>& body_forces, Ve
   for (const JointInfo& j : m.joints) {
     double tau = m.MuscleTorque(s, E, j);
     if (j.lo > -Infinity) tau += m.StopTorque(s, j);
-    m.matter.getMobilizedBody(j.mobod).applyOneMobilityForce(s, j.qi, j.sign * tau, mobility_forces);
+    mobility_forces[j.u] += j.sign * tau;
   }
   if (m.settings.environment == Environment::kGround) {
-    for (const ContactPoint& c : m.contacts) {
+    for (size_t ci = 0; ci < m.contacts.size(); ++ci) {
+      const ContactPoint& c = m.contacts[ci];
       Vec3 p, f;
-      if (!m.ContactForce(s, c, &p, &f)) continue;
+      if (!m.ContactForce(s, ci, &p, &f)) continue;
       const MobilizedBody& b = m.matter.getMobilizedBody(c.body);
       b.applyForceToBodyPoint(s, b.findStationAtGroundPoint(s, p), f, body_forces);
     }
@@ -446,6 +500,7 @@ void Simulation::Impl::Build() {
                         Vec3(-seg_len[i] / 2, 0, 0), seg_b[i], model.tail_friction, -1});
 
   external_force.assign(23, Vec3(0));
+  elastic = model.friction_model == "elastic";
   Force::Custom(forces, new ModelForces(this));
   state = system.realizeTopology();
   total_mass = matter.calcSystemMass(system.getDefaultState());
@@ -455,6 +510,11 @@ void Simulation::Impl::Build() {
 void Simulation::Impl::Place() {
   State& s = state;
   system.realizeModel(s);
+  for (JointInfo& j : joints) {
+    const MobilizedBody& b = matter.getMobilizedBody(j.mobod);
+    j.q = b.getFirstQIndex(s) + j.qi;
+    j.u = b.getFirstUIndex(s) + j.qi;
+  }
   std::mt19937_64 rng(settings.seed);
   std::uniform_real_distribution<double> joint_noise(-M_PI / 180, M_PI / 180);
   std::uniform_real_distribution<double> height_noise(-0.5e-3, 0.5e-3);
@@ -499,6 +559,11 @@ void Simulation::Impl::MakeIntegrator() {
   const IntegratorSettings& is = settings.integrator;
   if (is.method == "semi_explicit_euler2") {
     integ = std::make_unique<SemiExplicitEuler2Integrator>(system);
+  } else if (is.method == "semi_explicit_euler") {
+    if (!(is.fixed_step_s > 0))
+      throw std::invalid_argument(
+          "integrator 'semi_explicit_euler' has no error control: set simulation.fixed_step_s");
+    integ = std::make_unique<SemiExplicitEulerIntegrator>(system, is.fixed_step_s);
   } else if (is.method == "rk_merson") {
     integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
   } else if (is.method == "rk3") {
@@ -509,7 +574,7 @@ void Simulation::Impl::MakeIntegrator() {
     integ = std::make_unique<VerletIntegrator>(system);
   } else {
     throw std::invalid_argument("unknown integrator '" + is.method +
-                                "'; known: semi_explicit_euler2, rk_merson, rk3, cpodes, verlet");
+                                "'; known: semi_explicit_euler2, semi_explicit_euler, rk_merson, rk3, cpodes, verlet");
   }
   if (!(is.accuracy > 0 && is.accuracy < 1))
     throw std::invalid_argument("integrator accuracy must be in (0, 1)");
@@ -734,13 +799,14 @@ void Simulation::FillSample(Sample* out) const {
   for (size_t i = 0; i < 7; ++i) lowest = std::min(lowest, m.LowestZ(s, i));
   x.lowest_body_z_m = lowest;
   const double threshold = foot_down_threshold_N();
-  for (const auto& c : m.contacts) {
+  for (size_t ci = 0; ci < m.contacts.size(); ++ci) {
+    const ContactPoint& c = m.contacts[ci];
     if (c.limb < 0) continue;
     const Vec3 p = m.matter.getMobilizedBody(c.body).findStationLocationInGround(s, c.centre);
     for (int k = 0; k < 3; ++k) x.foot_position_m[c.limb][k] = p[k];
     Vec3 cp, f;
     double fn = 0;
-    if (m.settings.environment == Environment::kGround && m.ContactForce(s, c, &cp, &f)) fn = f[2];
+    if (m.settings.environment == Environment::kGround && m.ContactForce(s, ci, &cp, &f)) fn = f[2];
     x.foot_force_N[c.limb] = fn;
     x.foot_down[c.limb] = fn > threshold ? 1 : 0;
   }
@@ -909,6 +975,9 @@ std::string Simulation::SaveState() const {
   hex(m.muscle_work);
   out << "\nstep";
   hex(m.initialized ? m.integ->getPredictedNextStepSize() : 0.0);
+  const Vector& A = m.Anchors(s);
+  out << "\nanchors " << A.size();
+  for (int i = 0; i < A.size(); ++i) hex(A[i]);
   out << "\n";
   return out.str();
 }
@@ -964,6 +1033,12 @@ void Simulation::RestoreState(const std::string& text) {
   m.muscle_work = num();
   read("step");
   const double step = num();
+  read("anchors");
+  int nanch = 0;
+  in >> nanch;
+  Vector& A = Value<Vector>::updDowncast(s.updDiscreteVariable(m.force_subsys(), m.anchor_var)).upd();
+  if (nanch != A.size()) throw std::invalid_argument("state: friction anchor count mismatch");
+  for (int i = 0; i < nanch; ++i) A[i] = num();
   if (!in) throw std::invalid_argument("state: truncated");
   m.tick = tick;
   m.state = s;
@@ -974,6 +1049,9 @@ void Simulation::RestoreState(const std::string& text) {
   State& adv = m.integ->updAdvancedState();
   adv.updQ() = s.getQ();
   adv.updU() = s.getU();
+  // ... and the friction anchors, which initialize() has already advanced once.
+  Value<Vector>::updDowncast(adv.updDiscreteVariable(m.force_subsys(), m.anchor_var)).upd() =
+      Value<Vector>::downcast(s.getDiscreteVariable(m.force_subsys(), m.anchor_var)).get();
   m.initialized = true;
   m.dirty = false;
 }
@@ -989,14 +1067,28 @@ std::string Simulation::Describe() const {
   o << "environment: " << EnvironmentName(m.settings.environment) << "\n";
   if (m.settings.environment == Environment::kGround)
     o << "contact: point spheres (4 feet, 8 tail) on z=0, Hunt-Crossley k " << m.model.contact_stiffness
-      << " N/m^1.5, c " << m.model.contact_dissipation << " s/m; regularised Coulomb friction mu "
-      << m.model.foot_friction << " (feet), " << m.model.tail_friction << " (tail), transition velocity "
-      << m.model.transition_velocity << " m/s\n";
+      << " N/m^1.5, c " << m.model.contact_dissipation << " s/m; "
+      << (m.elastic ? "elastic" : "regularised") << " Coulomb friction mu " << m.model.foot_friction
+      << " (feet), " << m.model.tail_friction << " (tail), "
+      << (m.elastic ? "anchor spring " + std::to_string(m.model.friction_stiffness) + " N/m, damper " +
+                          std::to_string(m.model.friction_damping) + " N s/m\n"
+                    : "transition velocity " + std::to_string(m.model.transition_velocity) + " m/s\n");
   else
     o << "water: quadratic drag rho " << m.model.water_density << " kg/m^3, C across "
       << m.model.drag_across << ", along " << m.model.drag_along
       << (m.model.neutrally_buoyant ? ", neutrally buoyant" : "") << "\n";
   return o.str();
+}
+
+IntegratorStats Simulation::integrator_stats() const {
+  IntegratorStats st;
+  if (!impl_->initialized) return st;
+  const Integrator& in = *impl_->integ;
+  st.steps = in.getNumStepsTaken();
+  st.attempts = in.getNumStepsAttempted();
+  st.realizations = in.getNumRealizations();
+  st.error_test_failures = in.getNumErrorTestFailures();
+  return st;
 }
 
 int64_t Simulation::integrator_steps() const {

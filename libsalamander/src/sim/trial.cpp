@@ -216,7 +216,9 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
       break;
     }
     try {
+      const auto c0 = std::chrono::steady_clock::now();
       controller.Step(sim.CurrentSensors(), act);
+      r.controller_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
       if (act.size() != sim.num_muscles())
         throw ControllerError("controller '" + controller.name() + "' returned " +
                               std::to_string(act.size()) + " activations, expected " +
@@ -269,6 +271,7 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
   r.sim_time_s = sim.time_s();
   r.real_time_factor = r.wall_s > 0 ? (r.sim_time_s - sim0) / r.wall_s : 0;
   r.integrator_steps = sim.integrator_steps();
+  r.integrator = sim.integrator_stats();
   // The last state is always recorded, so the log ends where the trial ended.
   if (r.samples.empty() || r.samples.back().utime != static_cast<int64_t>(std::llround(sim.time_s() * 1e6)))
     record();
