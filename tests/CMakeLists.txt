@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# salamander_test(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s])
-# Each test file is a GoogleTest binary; its cases are discovered into ctest.
+# salamander_test(<name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s] [FILTER gtest-filter])
+# Each test file is a GoogleTest binary; its cases are discovered into ctest (only those FILTER
+# matches, if given: the others are for the caller to add, e.g. several cases in one process).
 function(salamander_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT;FILTER" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
@@ -15,7 +16,11 @@ function(salamander_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  set(_filter)
+  if(T_FILTER)
+    set(_filter TEST_FILTER "${T_FILTER}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${_filter}
     PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 

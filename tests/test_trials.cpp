@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "salamander/salamander.hpp"
@@ -55,6 +56,8 @@ TEST_P(Stepping, WalkingAsThePaper) {
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(w.m.duty_factor[k], 0.76, 0.10) << salamander::kLimbNames[k];
   EXPECT_GE(w.m.support_fraction[3] + w.m.support_fraction[4], 0.75);
   EXPECT_LE(w.m.support_fraction[2], 0.20);
+  EXPECT_GE(w.m.support_fraction[4], 0.10);  // four feet down "about 20%" (10-30%)
+  EXPECT_LE(w.m.support_fraction[4], 0.30);
   ExpectSwingShorterThanStance(w.m);
   EXPECT_TRUE(w.m.upright);
   EXPECT_TRUE(w.m.forward);
@@ -130,5 +133,98 @@ INSTANTIATE_TEST_SUITE_P(Configs, Turning,
 // the model's water has no righting moment (buoyancy at each segment's centre of mass).
 // Run it with --gtest_also_run_disabled_tests.
 INSTANTIATE_TEST_SUITE_P(DISABLED_Shortfalls, Turning, ::testing::Values("swimming-turn"), TurnName);
+
+// The paper's turning rankings (issue 6; Harischandra et al. 2010, Results), a fast subset of
+// `salamander-experiment turning`: the six committed turning configs (the strengths that experiment
+// wrote back), 5 s, seed 1, one run each. The experiment ranks medians of 5 seeds with a margin
+// larger than the seed spread; here one seed, so a plain comparison. Heading change = direction of
+// locomotion at the end of stimulation (4 s) against the initial orientation, deg, + = left.
+// The TurnRanking tests run in one process (tests/trials.cmake: ctest test_trials_turn_rankings)
+// so that the six trials run once; the cache below is what they share.
+struct TurnRun {
+  std::string status, diagnosis;
+  double heading_deg = NAN;
+  bool upright = false;
+};
+
+const TurnRun& Turn(const std::string& gait, const std::string& strategy) {
+  static std::map<std::string, TurnRun> cache;
+  const std::string name = gait + "-turn-" + strategy;
+  auto it = cache.find(name);
+  if (it == cache.end()) {
+    const TrialRun t = RunConfig(name, {"trial.seed=1", "trial.duration_s=5.0"});
+    TurnRun r{t.r.status, t.r.diagnosis, t.m.heading_change_deg, t.m.upright};
+    it = cache.emplace(name, r).first;
+  }
+  return it->second;
+}
+
+// Heading of one config, failing the test if the trial did not finish.
+double Heading(const std::string& gait, const std::string& strategy) {
+  const TurnRun& r = Turn(gait, strategy);
+  EXPECT_EQ(r.status, "ok") << gait << "-turn-" << strategy << ": " << r.diagnosis;
+  std::printf("  %s %s: heading change %+.2f deg (upright %d)\n", gait.c_str(), strategy.c_str(), r.heading_deg,
+              r.upright);
+  return r.heading_deg;
+}
+
+// Runs all six (so this process always runs the protocol, whichever claims are disabled) and
+// prints the table the claims below are judged on.
+TEST(TurnRanking, SixCommittedTurnsFinishUpright) {
+  for (const char* gait : {"walking", "trotting"})
+    for (const char* strategy : {"bend", "sidestep", "both"}) {
+      const double h = Heading(gait, strategy);
+      EXPECT_TRUE(std::isfinite(h)) << gait << " " << strategy;
+      EXPECT_TRUE(Turn(gait, strategy).upright) << gait << " " << strategy;
+    }
+}
+
+TEST(TurnRanking, WalkingSideSteppingTurnsMoreThanBending) {
+  const double side = Heading("walking", "sidestep"), bend = Heading("walking", "bend");
+  EXPECT_GT(side, bend);
+}
+
+TEST(TurnRanking, TrottingSideSteppingTurnsMoreThanBending) {
+  const double side = Heading("trotting", "sidestep"), bend = Heading("trotting", "bend");
+  EXPECT_GT(side, bend);
+}
+
+// Shortfalls at the committed strengths (written back by `salamander-experiment turning` on
+// 2026-12-12, strength grid x bend_increment 0.01 / sidestep_amplitude 0.2), kept visible: ctest
+// lists these DISABLED_TurnRanking cases as disabled; run them with --gtest_also_run_disabled_tests.
+// Measured 2026-12-12, seed 1, 5 s (this test): walking bend +2.35, sidestep +9.35, both +6.24 deg;
+// trotting bend +3.32, sidestep +26.68, both +17.05 deg. (The experiment's 5-seed medians: walking
+// -1.6 / 13.3 / 6.5, trotting -8.5 / 28.5 / 22.8 deg; it finds the same three claims failing.)
+//
+// Measured: trotting combined +17.05 deg < side-stepping +26.68 deg (bending +3.32).
+TEST(DISABLED_TurnRanking, TrottingCombinedTurnsMost) {
+  const double both = Heading("trotting", "both"), side = Heading("trotting", "sidestep"),
+               bend = Heading("trotting", "bend");
+  EXPECT_GT(both, side);
+  EXPECT_GT(both, bend);
+}
+
+// Measured: walking combined +6.24 deg = 0.668 x side-stepping +9.35 deg (below 0.75).
+TEST(DISABLED_TurnRanking, WalkingCombinedIs75To100PercentOfSideStepping) {
+  const double both = Heading("walking", "both"), side = Heading("walking", "sidestep");
+  std::printf("  combined / side-stepping = %.3f\n", both / side);
+  EXPECT_GT(side, 0.0);
+  EXPECT_GE(both, 0.75 * side);
+  EXPECT_LE(both, 1.00 * side);
+}
+
+TEST(TurnRanking, WalkingCombinedAtLeast1_5xBending) {
+  const double both = Heading("walking", "both"), bend = Heading("walking", "bend");
+  std::printf("  combined / bending = %.3f\n", both / bend);
+  EXPECT_GE(both, 1.5 * bend);
+}
+
+// Measured: side-stepping walking +9.35 vs trotting +26.68 deg; combined walking +6.24 vs
+// trotting +17.05 deg: both turn more when trotting.
+TEST(DISABLED_TurnRanking, SideSteppingOrCombinedTurnsMoreWalkingThanTrotting) {
+  const double ws = Heading("walking", "sidestep"), ts = Heading("trotting", "sidestep");
+  const double wb = Heading("walking", "both"), tb = Heading("trotting", "both");
+  EXPECT_TRUE(ws > ts || wb > tb) << "side-stepping " << ws << " vs " << ts << ", combined " << wb << " vs " << tb;
+}
 
 }  // namespace
