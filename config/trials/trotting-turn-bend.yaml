@@ -7,6 +7,9 @@
 # end); the straight trot heads -4.9, +11.1, -2.1 deg. 0.002 turned +6, +2, -3 deg; 0.003
 # turned -23 deg with seed 1 (+28, +22 with seeds 2, 3, one of them touching the ground);
 # >= 0.005 put the head or trunk on the ground.
+# The turning strength below (bend_increment / sidestep_amplitude) is the turning experiment's
+# choice, written back by `salamander-experiment turning` (docs/experiments.md, docs/results.md):
+# the strongest smooth setting of one grid; the hand-tuned values described above were replaced.
 trial:
   environment: ground
   duration_s: 5.0
@@ -33,4 +36,4 @@ controller:
     turn_direction: 1        # left
     turn_start_s: 1.0
     turn_duration_s: 3.0
-    bend_increment: 0.0025
+    bend_increment: 0.004

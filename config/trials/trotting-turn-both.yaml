@@ -2,6 +2,9 @@
 # Tuned: trotting.yaml's pattern, bend 0.002 with side-step 0.04 (bend 0.001 + side-step 0.03
 # turned 18 deg). Seeds 1, 2, 3 (salamander-sim): +33, +32, +38 deg, upright; the straight trot
 # heads -5, +11, -2 deg.
+# The turning strength below (bend_increment / sidestep_amplitude) is the turning experiment's
+# choice, written back by `salamander-experiment turning` (docs/experiments.md, docs/results.md):
+# the strongest smooth setting of one grid; the hand-tuned values described above were replaced.
 trial:
   environment: ground
   duration_s: 5.0
@@ -28,5 +31,5 @@ controller:
     turn_direction: 1        # left
     turn_start_s: 1.0
     turn_duration_s: 3.0
-    bend_increment: 0.002
-    sidestep_amplitude: 0.04
+    bend_increment: 0.004
+    sidestep_amplitude: 0.08

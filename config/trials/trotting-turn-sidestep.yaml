@@ -3,6 +3,9 @@
 # Tuned: trotting.yaml's pattern, sidestep_amplitude 0.04 (0.03 turned 30 deg, 0.08 put the
 # head on the ground after 2 s). Seeds 1, 2, 3 (salamander-sim): +37, +36, +37 deg, upright;
 # the straight trot heads -5, +11, -2 deg.
+# The turning strength below (bend_increment / sidestep_amplitude) is the turning experiment's
+# choice, written back by `salamander-experiment turning` (docs/experiments.md, docs/results.md):
+# the strongest smooth setting of one grid; the hand-tuned values described above were replaced.
 trial:
   environment: ground
   duration_s: 5.0

@@ -7,6 +7,9 @@
 # bend_increment 0.006 (~6 deg per trunk joint). The stepping is chaotic: with seeds 1, 2, 3
 # this file turns +28, +17 and +2 deg (all upright); 0.004, 0.005 and 0.0065 gave +3, +7 and
 # +16 deg with seed 1. The same trial without the turn heads -2.7 deg.
+# The turning strength below (bend_increment / sidestep_amplitude) is the turning experiment's
+# choice, written back by `salamander-experiment turning` (docs/experiments.md, docs/results.md):
+# the strongest smooth setting of one grid; the hand-tuned values described above were replaced.
 trial:
   environment: ground
   duration_s: 5.0
@@ -31,4 +34,4 @@ controller:
     turn_start_s: 1.0
     turn_duration_s: 3.0
     turn_ramp_s: 0.5
-    bend_increment: 0.006
+    bend_increment: 0.001

@@ -5,6 +5,9 @@
 # sidestep_amplitude 0.15 (0.03-0.05 turned < 2 deg, 0.1 about -5 deg; the same trial without
 # the turn heads -9.8 deg); turn_ramp_s 0.5 (switching the elbows at full amplitude at 1 s put the
 # head on the ground within 0.1 s). Seeds 1, 2, 3 (salamander-sim): +20, +19, +11 deg, upright.
+# The turning strength below (bend_increment / sidestep_amplitude) is the turning experiment's
+# choice, written back by `salamander-experiment turning` (docs/experiments.md, docs/results.md):
+# the strongest smooth setting of one grid; the hand-tuned values described above were replaced.
 trial:
   environment: ground
   duration_s: 5.0
@@ -29,4 +32,4 @@ controller:
     turn_start_s: 1.0
     turn_duration_s: 3.0
     turn_ramp_s: 0.5
-    sidestep_amplitude: 0.15
+    sidestep_amplitude: 0.06
