@@ -274,6 +274,24 @@ void Key(std::string& out, const char* key, bool first = false) {
   out += "\": ";
 }
 
+// {"lf": ..., "rf": ..., "lh": ..., "rh": ...} with value(k) appending limb k's value, or null
+// when the trial has no gait (water).
+template <class Value>
+void AppendPerLimb(std::string& out, bool has_gait, Value value) {
+  if (!has_gait) {
+    out += "null";
+    return;
+  }
+  out += '{';
+  for (int k = 0; k < kNumLimbs; ++k) {
+    if (k) out += ", ";
+    AppendString(out, kLimbNames[k]);
+    out += ": ";
+    value(k);
+  }
+  out += '}';
+}
+
 }  // namespace
 
 std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string& status,
@@ -292,18 +310,7 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
   Key(out, "heading_change_deg");
   AppendNumber(out, m.heading_change_deg);
   Key(out, "duty_factor");
-  if (m.has_gait) {
-    out += '{';
-    for (int k = 0; k < kNumLimbs; ++k) {
-      if (k) out += ", ";
-      AppendString(out, kLimbNames[k]);
-      out += ": ";
-      AppendNumber(out, m.duty_factor[k]);
-    }
-    out += '}';
-  } else {
-    out += "null";
-  }
+  AppendPerLimb(out, m.has_gait, [&](int k) { AppendNumber(out, m.duty_factor[k]); });
   Key(out, "support_fraction");
   if (m.has_gait) {
     out += '{';
@@ -319,22 +326,10 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
     out += "null";
   }
   // Mean stance and swing durations per limb (s); null in water.
-  for (const auto& [key, values] : {std::pair<const char*, const std::array<double, 4>*>{"stance_s", &m.stance_s},
-                                    std::pair<const char*, const std::array<double, 4>*>{"swing_s", &m.swing_s}}) {
-    Key(out, key);
-    if (!m.has_gait) {
-      out += "null";
-      continue;
-    }
-    out += '{';
-    for (int k = 0; k < kNumLimbs; ++k) {
-      if (k) out += ", ";
-      AppendString(out, kLimbNames[k]);
-      out += ": ";
-      AppendNumber(out, (*values)[k]);
-    }
-    out += '}';
-  }
+  Key(out, "stance_s");
+  AppendPerLimb(out, m.has_gait, [&](int k) { AppendNumber(out, m.stance_s[k]); });
+  Key(out, "swing_s");
+  AppendPerLimb(out, m.has_gait, [&](int k) { AppendNumber(out, m.swing_s[k]); });
   // Every complete stance / swing phase per limb: durations and start times (s); null in water.
   using Lists = std::array<std::vector<double>, 4>;
   for (const auto& [key, lists] : {std::pair<const char*, const Lists*>{"stance_durations_s", &m.stance_durations_s},
@@ -342,23 +337,15 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
                                    std::pair<const char*, const Lists*>{"stance_starts_s", &m.stance_starts_s},
                                    std::pair<const char*, const Lists*>{"swing_starts_s", &m.swing_starts_s}}) {
     Key(out, key);
-    if (!m.has_gait) {
-      out += "null";
-      continue;
-    }
-    out += '{';
-    for (int k = 0; k < kNumLimbs; ++k) {
-      if (k) out += ", ";
-      AppendString(out, kLimbNames[k]);
-      out += ": [";
+    AppendPerLimb(out, m.has_gait, [&, lists = lists](int k) {
       const std::vector<double>& v = (*lists)[k];
+      out += '[';
       for (size_t i = 0; i < v.size(); ++i) {
         if (i) out += ", ";
         AppendNumber(out, v[i]);
       }
       out += ']';
-    }
-    out += '}';
+    });
   }
   Key(out, "upright");
   out += m.upright ? "true" : "false";

@@ -1092,7 +1092,7 @@ IntegratorStats Simulation::integrator_stats() const {
 }
 
 int64_t Simulation::integrator_steps() const {
-  return impl_->initialized ? impl_->integ->getNumStepsTaken() : 0;
+  return integrator_stats().steps;
 }
 
 }  // namespace salamander
