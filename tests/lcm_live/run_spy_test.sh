@@ -60,7 +60,7 @@ log "salamander-spy --lcm-url $LCM_URL"
 "$SPY" --lcm-url "$LCM_URL" >spy.out 2>&1 &
 SPYPID=$!
 started $SPYPID
-wait_for grep -q "Found [0-9]* LCM types" spy.out 60 || { cat spy.out; fail "salamander-spy did not report its LCM types"; }
+wait_for grep -qs "Found [0-9]* LCM types" spy.out 60 || { cat spy.out; fail "salamander-spy did not report its LCM types"; }
 spy_alive() {
   kill -0 $SPYPID 2>/dev/null && return 0
   cat spy.out
@@ -95,8 +95,52 @@ cat spycheck.out
 [ $rc -eq 0 ] || fail "SpyCheck failed ($rc)"
 spy_alive || fail "salamander-spy exited before the end of the stream"
 log "salamander-spy still running after the trial ended"
-if grep -n "Exception" spy.out; then
-  fail "Java exception in salamander-spy's output"
+# Java exceptions in lcm-spy's output. lcm-spy (Debian's liblcm-java) updates its channel table
+# from the LCM receive thread and from its rate thread, not from Swing's event thread: when a new
+# channel arrives while the table paints, the paint can index a row the table model does not
+# have yet, and Java prints an (Array)IndexOutOfBoundsException from "AWT-EventQueue" through
+# the channel table (lcm.util.TableSorter, Spy$ChannelTableModel, Swing). That race is lcm-spy's
+# own: the window keeps running and the row is right on the next paint, so the test prints it
+# and goes on. Every other exception fails: another thread or exception type, any frame outside
+# the JDK and the channel table (lcm-spy's decoding and viewers lcm.spy.ObjectPanel,
+# lcm.spy.LCMTypeDatabase, lcm.lcm.*, our types salamander.*), or an exception message outside
+# a stack trace (lcm-spy's own "ex:" prints).
+classify_exceptions() {
+  awk '
+    function flush() {
+      if (block == "") return
+      print (tolerable ? "TOLERATED " : "FATAL ") first
+      block = ""
+    }
+    /^Exception in thread / {
+      flush(); block = $0; first = NR ": " $0
+      tolerable = ($0 ~ /^Exception in thread "AWT-EventQueue-[0-9]+" java\.lang\.(ArrayIndexOutOfBounds|IndexOutOfBounds)Exception/)
+      next
+    }
+    block != "" && /^[ \t]+at / {
+      block = block "\n" $0
+      frame = $0; sub(/^[ \t]+at /, "", frame); sub(/^[a-z.]+\//, "", frame)
+      if (frame !~ /^(java|javax|sun|jdk)\./ && frame !~ /^lcm\.util\.TableSorter[.$]/ &&
+          frame !~ /^lcm\.spy\.Spy\$ChannelTableModel\./) tolerable = 0
+      next
+    }
+    block != "" && /^[ \t]+\.\.\. [0-9]+ more/ { next }
+    block != "" && /^Caused by: / { tolerable = 0; block = block "\n" $0; next }
+    { flush() }
+    /Exception/ { print "FATAL " NR ": " $0 }
+    END { flush() }
+  ' "$1"
+}
+verdicts=$(classify_exceptions spy.out)
+if [ -n "$verdicts" ]; then
+  echo "--- salamander-spy output"
+  cat spy.out
+  echo "--- exceptions in it"
+  echo "$verdicts"
+  if echo "$verdicts" | grep -q "^FATAL"; then
+    fail "Java exception in salamander-spy's output (not lcm-spy's channel-table race)"
+  fi
+  log "note: lcm-spy's channel-table race (TableSorter off Swing's event thread) printed $(echo "$verdicts" | wc -l) exception(s); the spy kept running and decoding"
 fi
 for ch in BODY_STATE MUSCLE_ACTIVATION FOOT_CONTACT CONTROLLER_STATE TRIAL_RECORD TRIAL_END; do
   grep -q "^channel SAL_$ch received" spycheck.out || fail "SpyCheck saw no SAL_$ch"
