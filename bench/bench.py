@@ -866,7 +866,7 @@ class Bench:
             row["ratio"] = ratio
             say(f"   {row['constants']:9s} {row['path']:38s} {fmt_mmm(s, '{:.0f}'):32s} {1e6 / s[0]:8.1f} "
                 f"{('%.4f' % ratio) if ratio else 'n/a':>12s}")
-        # ODE: only when the system has it (not installed by scripts/setup.sh)
+        # ODE: libode-dev (installed by scripts/setup.sh; the rows are skipped, and say so, without it)
         if os.path.exists("/usr/include/ode/ode.h") and shutil.which("gcc"):
             r = subprocess.run([py, "export_model.py", os.path.join(wd, "salamander_original.xml")], cwd=wd, env=env,
                                capture_output=True, text=True)
@@ -885,8 +885,7 @@ class Bench:
             else:
                 say("   ODE rows: build failed")
         else:
-            say("   ODE rows skipped: libode-dev is not installed (apt-get install libode-dev; not part of "
-                "scripts/setup.sh)")
+            say("   ODE rows skipped: libode-dev is not installed (bash scripts/setup.sh installs it)")
         self.results["peers"] = peers
 
     # --------------------------------------------------------------------------- summary

@@ -13,6 +13,7 @@ PKGS=(
   xvfb xauth iproute2 util-linux procps
   clang-14 libclang-rt-14-dev
   valgrind
+  libode-dev
 )
 
 missing=()
