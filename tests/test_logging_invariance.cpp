@@ -179,7 +179,7 @@ void ExpectSameTrial(const TrialResult& a, const TrialResult& b, const std::stri
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.diagnosis, b.diagnosis);
   EXPECT_TRUE(Same(a.sim_time_s, b.sim_time_s)) << a.sim_time_s << " vs " << b.sim_time_s;
-  EXPECT_EQ(a.integrator_steps, b.integrator_steps);
+  EXPECT_EQ(a.integrator.steps, b.integrator.steps);
   ASSERT_FALSE(a.samples.empty());
   ASSERT_FALSE(b.samples.empty());
   EXPECT_EQ(DiffSample(a.samples.back(), b.samples.back()), "")

@@ -186,35 +186,12 @@ class JsonChecker {
   }
   bool Array() {
     ++p_;  // '['
-    Ws();
-    if (p_ < s_.size() && s_[p_] == ']') {
-      ++p_;
-      return true;
-    }
-    while (true) {
-      if (!Value()) return false;
-      Ws();
-      if (p_ >= s_.size()) return false;
-      if (s_[p_] == ',') {
-        ++p_;
-        continue;
-      }
-      if (s_[p_] == ']') {
-        ++p_;
-        return true;
-      }
-      return false;
-    }
+    return Items(']', [this] { return Value(); });
   }
   bool Object(std::vector<std::string>* keys) {
     if (p_ >= s_.size() || s_[p_] != '{') return false;
     ++p_;
-    Ws();
-    if (p_ < s_.size() && s_[p_] == '}') {
-      ++p_;
-      return true;
-    }
-    while (true) {
+    return Items('}', [this, keys] {
       Ws();
       std::string key;
       if (!String(&key)) return false;
@@ -222,14 +199,27 @@ class JsonChecker {
       Ws();
       if (p_ >= s_.size() || s_[p_] != ':') return false;
       ++p_;
-      if (!Value()) return false;
+      return Value();
+    });
+  }
+  // The rest of an array or object after its opening bracket: items separated by ',' up to
+  // `close`, or none.
+  template <class Item>
+  bool Items(char close, Item item) {
+    Ws();
+    if (p_ < s_.size() && s_[p_] == close) {
+      ++p_;
+      return true;
+    }
+    while (true) {
+      if (!item()) return false;
       Ws();
       if (p_ >= s_.size()) return false;
       if (s_[p_] == ',') {
         ++p_;
         continue;
       }
-      if (s_[p_] == '}') {
+      if (s_[p_] == close) {
         ++p_;
         return true;
       }

@@ -206,6 +206,17 @@ def load_manifest(out_dir):
         return json.load(f)
 
 
+def plot_every_figure(a, log_path, out, work, extra=()):
+    """salamander-plot LOG --out OUT [extra]: exits 0, writes every figure's PNG; returns the
+    figures.json manifest (None, a failure recorded, if any of that failed)."""
+    p = run([a.plot, log_path, "--out", out] + list(extra), work, "salamander-plot")
+    if not check(p.returncode == 0, "salamander-plot exits 0"):
+        return None
+    for name in FIGURES:
+        check_png(os.path.join(out, name + ".png"))
+    return load_manifest(out)
+
+
 def figure_entry(manifest, name):
     for entry in manifest.get("figures", []):
         if entry.get("name") == name:
@@ -238,12 +249,7 @@ def test_trial(a):
 
     # 2. every figure, whole log
     out = os.path.join(work, "all")
-    p = run([a.plot, log_path, "--out", out, "--every", "0.1"], work, "salamander-plot")
-    if not check(p.returncode == 0, "salamander-plot exits 0"):
-        return
-    for name in FIGURES:
-        check_png(os.path.join(out, name + ".png"))
-    manifest = load_manifest(out)
+    manifest = plot_every_figure(a, log_path, out, work, ["--every", "0.1"])
     if manifest is None:
         return
     listed = [e.get("file") for e in manifest.get("figures", [])]
@@ -389,12 +395,7 @@ def test_synthetic(a):
 
     # salamander-plot: every figure, whole log
     out = os.path.join(work, "figs")
-    p = run([a.plot, log_path, "--out", out], work, "salamander-plot")
-    if not check(p.returncode == 0, "salamander-plot exits 0"):
-        return
-    for name in FIGURES:
-        check_png(os.path.join(out, name + ".png"))
-    manifest = load_manifest(out)
+    manifest = plot_every_figure(a, log_path, out, work)
     if manifest is None:
         return
     check(manifest.get("reader") == "lcm", "figures.json: reader %r is lcm (lcm.EventLog)"

@@ -152,7 +152,7 @@ Args Parse(int argc, char** argv, bool* done) {
 void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
   std::printf("status: %s%s%s\n", r.status.c_str(), r.diagnosis.empty() ? "" : " — ", r.diagnosis.c_str());
   std::printf("simulated %.3f s in %.3f s wall: real-time factor %.2f (%lld integrator steps)\n",
-              r.sim_time_s, r.wall_s, r.real_time_factor, static_cast<long long>(r.integrator_steps));
+              r.sim_time_s, r.wall_s, r.real_time_factor, static_cast<long long>(r.integrator.steps));
   std::printf("integrator work: %lld steps attempted (%lld failed the error test), %lld realizations\n",
               static_cast<long long>(r.integrator.attempts),
               static_cast<long long>(r.integrator.error_test_failures),

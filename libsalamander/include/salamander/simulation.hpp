@@ -23,7 +23,8 @@ const char* EnvironmentName(Environment e);
 
 /// How the mechanics is integrated between control ticks.
 struct IntegratorSettings {
-  /// semi_explicit_euler2 (adaptive, default), rk_merson, rk3, cpodes, verlet.
+  /// One of IntegratorMethods(): semi_explicit_euler2 (adaptive, default), semi_explicit_euler
+  /// (first order, needs fixed_step_s), rk_merson, rk3, cpodes, verlet.
   std::string method = "semi_explicit_euler2";
   double accuracy = 1e-2;       ///< relative accuracy of error-controlled methods
   double max_step_s = 0;        ///< 0: at most one control step
@@ -31,6 +32,11 @@ struct IntegratorSettings {
   double min_step_s = 1e-9;     ///< a step below this is a stall (diagnosis)
   int max_steps_per_tick = 10000;  ///< more is a stall (diagnosis)
 };
+
+/// The values IntegratorSettings::method accepts, in the order the docs list them.
+const std::vector<std::string>& IntegratorMethods();
+/// IntegratorMethods() comma-separated, for error messages.
+std::string IntegratorMethodList();
 
 struct SimulationSettings {
   Environment environment = Environment::kGround;
@@ -135,8 +141,6 @@ class Simulation {
 
   /// Human-readable integrator and contact settings.
   std::string Describe() const;
-  /// Integrator steps taken so far.
-  int64_t integrator_steps() const;
   /// Integrator work so far (since the last initialisation).
   IntegratorStats integrator_stats() const;
 

@@ -96,7 +96,6 @@ struct TrialResult {
   double sim_time_s = 0;
   double wall_s = 0;
   double real_time_factor = 0;
-  int64_t integrator_steps = 0;
   IntegratorStats integrator{};  ///< the trial's integrator work
   double controller_wall_s = 0;  ///< wall time inside the controller's Step() (sensors included)
   Metrics metrics{};

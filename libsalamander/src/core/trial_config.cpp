@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -26,6 +27,18 @@ Environment ParseEnvironment(const std::string& name) {
   throw std::invalid_argument("unknown environment '" + name + "'; known: ground, water");
 }
 const char* EnvironmentName(Environment e) { return e == Environment::kGround ? "ground" : "water"; }
+
+const std::vector<std::string>& IntegratorMethods() {
+  static const std::vector<std::string> kMethods = {"semi_explicit_euler2", "semi_explicit_euler",
+                                                    "rk_merson", "rk3", "cpodes", "verlet"};
+  return kMethods;
+}
+
+std::string IntegratorMethodList() {
+  std::string out;
+  for (const auto& m : IntegratorMethods()) out += (out.empty() ? "" : ", ") + m;
+  return out;
+}
 
 namespace {
 
@@ -66,12 +79,10 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   sim.CheckKeys({"integrator", "accuracy", "max_step_s", "fixed_step_s", "min_step_s", "max_steps_per_tick"});
   c.sim.integrator.method = sim.GetString("integrator", c.sim.integrator.method);
   {
-    const std::vector<std::string> known = {"semi_explicit_euler2", "semi_explicit_euler", "rk_merson", "rk3", "cpodes", "verlet"};
-    bool ok = false;
-    for (const auto& k : known) ok |= k == c.sim.integrator.method;
-    if (!ok)
+    const auto& known = IntegratorMethods();
+    if (std::find(known.begin(), known.end(), c.sim.integrator.method) == known.end())
       sim["integrator"].Fail("key 'simulation.integrator': unknown integrator '" + c.sim.integrator.method +
-                             "'; known: semi_explicit_euler2, semi_explicit_euler, rk_merson, rk3, cpodes, verlet");
+                             "'; known: " + IntegratorMethodList());
   }
   c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
                                                   : sim.GetDouble("accuracy", c.sim.integrator.accuracy);

@@ -573,8 +573,7 @@ void Simulation::Impl::MakeIntegrator() {
   } else if (is.method == "verlet") {
     integ = std::make_unique<VerletIntegrator>(system);
   } else {
-    throw std::invalid_argument("unknown integrator '" + is.method +
-                                "'; known: semi_explicit_euler2, semi_explicit_euler, rk_merson, rk3, cpodes, verlet");
+    throw std::invalid_argument("unknown integrator '" + is.method + "'; known: " + IntegratorMethodList());
   }
   if (!(is.accuracy > 0 && is.accuracy < 1))
     throw std::invalid_argument("integrator accuracy must be in (0, 1)");
@@ -1089,10 +1088,6 @@ IntegratorStats Simulation::integrator_stats() const {
   st.realizations = in.getNumRealizations();
   st.error_test_failures = in.getNumErrorTestFailures();
   return st;
-}
-
-int64_t Simulation::integrator_steps() const {
-  return integrator_stats().steps;
 }
 
 }  // namespace salamander

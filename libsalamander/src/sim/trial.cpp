@@ -271,7 +271,6 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
   r.sim_time_s = sim.time_s();
   r.real_time_factor = r.wall_s > 0 ? (r.sim_time_s - sim0) / r.wall_s : 0;
   r.integrator = sim.integrator_stats();
-  r.integrator_steps = r.integrator.steps;
   // The last state is always recorded, so the log ends where the trial ended.
   if (r.samples.empty() || r.samples.back().utime != static_cast<int64_t>(std::llround(sim.time_s() * 1e6)))
     record();
