@@ -4,3 +4,6 @@ salamander_test(test_body SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_body.cpp LIBS
 salamander_test(test_model_config SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_model_config.cpp
   LIBS salamander::salamander)
 salamander_test(test_config SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_config.cpp LIBS salamander_core)
+# Bit-identical trajectories of the reference integrators across restructurings (issue 12).
+salamander_test(test_golden SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.cpp LIBS salamander::salamander
+  LABELS "physics;golden" TIMEOUT 900)
