@@ -1,9 +1,14 @@
 # libsalamander.
 #  src/core/*.cpp : code that never includes Simbody (config, metrics, plugins, telemetry).
 #                   Also an OBJECT library of its own, so tests and fuzzers can use it alone.
-#  src/sim/*.cpp  : the Simbody model and the simulation loop (compiled with -UNDEBUG).
+#  src/body/      : the body plan (named indices) and the Simbody tree          } Simbody code,
+#  src/forces/    : the force terms (muscles and stops, ground contact, water)   } compiled with
+#  src/step/      : the integrators (Simbody's, the reference mode)              } -UNDEBUG
+#  src/sim/       : the simulation (tick loop, health, samples, snapshots), trials
 file(GLOB SALAMANDER_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp)
-file(GLOB SALAMANDER_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
+file(GLOB SALAMANDER_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/body/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/forces/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/step/*.cpp)
 
 add_library(salamander_core OBJECT ${SALAMANDER_CORE_SOURCES})
 target_include_directories(salamander_core PUBLIC

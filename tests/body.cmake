@@ -7,3 +7,8 @@ salamander_test(test_config SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_config.cpp 
 # Bit-identical trajectories of the reference integrators across restructurings (issue 12).
 salamander_test(test_golden SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_golden.cpp LIBS salamander::salamander
   LABELS "physics;golden" TIMEOUT 900)
+# The implicit contact stepper on small systems with closed-form answers (issue 12). It uses
+# the library's private header step/implicit_stepper.hpp and Simbody directly.
+salamander_test(test_implicit_stepper SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_implicit_stepper.cpp
+  LIBS salamander::salamander salamander_simbody LABELS physics)
+target_include_directories(test_implicit_stepper PRIVATE ${PROJECT_SOURCE_DIR}/libsalamander/src)

@@ -24,13 +24,17 @@ const char* EnvironmentName(Environment e);
 /// How the mechanics is integrated between control ticks.
 struct IntegratorSettings {
   /// One of IntegratorMethods(): semi_explicit_euler2 (adaptive, default), semi_explicit_euler
-  /// (first order, needs fixed_step_s), rk_merson, rk3, cpodes, verlet.
+  /// (first order, needs fixed_step_s), rk_merson, rk3, cpodes, verlet (Simbody's), or
+  /// implicit_euler (the velocity-implicit contact stepper: fixed sub-steps, see substeps_*).
   std::string method = "semi_explicit_euler2";
   double accuracy = 1e-2;       ///< relative accuracy of error-controlled methods
   double max_step_s = 0;        ///< 0: at most one control step
   double fixed_step_s = 0;      ///< > 0: no error control, every step this long (a divisor of the control step)
   double min_step_s = 1e-9;     ///< a step below this is a stall (diagnosis)
   int max_steps_per_tick = 10000;  ///< more is a stall (diagnosis)
+  /// implicit_euler: sub-steps per control step on ground and in water (whole numbers >= 1).
+  int substeps_ground = 4;
+  int substeps_water = 8;
 };
 
 /// The values IntegratorSettings::method accepts, in the order the docs list them.
@@ -147,6 +151,7 @@ class Simulation {
   struct Impl;
 
  private:
+  void StepImplicit();
   std::unique_ptr<Impl> impl_;
 };
 

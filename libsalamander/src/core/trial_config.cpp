@@ -30,7 +30,7 @@ const char* EnvironmentName(Environment e) { return e == Environment::kGround ? 
 
 const std::vector<std::string>& IntegratorMethods() {
   static const std::vector<std::string> kMethods = {"semi_explicit_euler2", "semi_explicit_euler",
-                                                    "rk_merson", "rk3", "cpodes", "verlet"};
+                                                    "rk_merson", "rk3", "cpodes", "verlet", "implicit_euler"};
   return kMethods;
 }
 
@@ -76,7 +76,8 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
 
   if (!root.Has("simulation")) root.Set("simulation", "{}", file);
   ConfigNode sim = root["simulation"];
-  sim.CheckKeys({"integrator", "accuracy", "max_step_s", "fixed_step_s", "min_step_s", "max_steps_per_tick"});
+  sim.CheckKeys({"integrator", "accuracy", "max_step_s", "fixed_step_s", "min_step_s", "max_steps_per_tick",
+                 "substeps_ground", "substeps_water"});
   c.sim.integrator.method = sim.GetString("integrator", c.sim.integrator.method);
   {
     const auto& known = IntegratorMethods();
@@ -84,19 +85,43 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
       sim["integrator"].Fail("key 'simulation.integrator': unknown integrator '" + c.sim.integrator.method +
                              "'; known: " + IntegratorMethodList());
   }
-  c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
-                                                  : sim.GetDouble("accuracy", c.sim.integrator.accuracy);
-  c.sim.integrator.max_step_s = sim.GetDouble("max_step_s", 0.0);
-  c.sim.integrator.fixed_step_s = sim.GetDouble("fixed_step_s", 0.0);
-  if (c.sim.integrator.fixed_step_s > 0) {
-    const double n = c.sim.control_step_s / c.sim.integrator.fixed_step_s;
-    if (n < 1 - 1e-9 || std::abs(n - std::round(n)) > 1e-9)
-      sim["fixed_step_s"].Fail("key 'simulation.fixed_step_s': " + sim["fixed_step_s"].Text() +
-                               " s does not divide the control step");
+  // Each integrator has its own keys; another's are errors, and only the chosen one's defaults
+  // are written into the resolved config (so --print-config reads back in).
+  const bool implicit = c.sim.integrator.method == "implicit_euler";
+  static const std::vector<std::string> kSimbodyKeys = {"accuracy", "max_step_s", "fixed_step_s", "min_step_s",
+                                                        "max_steps_per_tick"};
+  static const std::vector<std::string> kImplicitKeys = {"substeps_ground", "substeps_water"};
+  for (const auto& key : implicit ? kSimbodyKeys : kImplicitKeys)
+    if (sim.Has(key))
+      sim[key].Fail("key 'simulation." + key + "' does not apply to integrator '" + c.sim.integrator.method +
+                    "'; its keys are " +
+                    (implicit ? std::string("substeps_ground, substeps_water")
+                              : std::string("accuracy, max_step_s, fixed_step_s, min_step_s, max_steps_per_tick")));
+  if (implicit) {
+    for (const auto& key : kImplicitKeys) {
+      const int64_t n = sim.GetInt(key, key == "substeps_ground" ? c.sim.integrator.substeps_ground
+                                                                  : c.sim.integrator.substeps_water);
+      if (n < 1 || n > 1000)
+        sim[key].Fail("key 'simulation." + key + "': " + sim[key].Text() +
+                      " is not a whole number of sub-steps per control step in [1, 1000]");
+      (key == "substeps_ground" ? c.sim.integrator.substeps_ground : c.sim.integrator.substeps_water) =
+          static_cast<int>(n);
+    }
+  } else {
+    c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
+                                                    : sim.GetDouble("accuracy", c.sim.integrator.accuracy);
+    c.sim.integrator.max_step_s = sim.GetDouble("max_step_s", 0.0);
+    c.sim.integrator.fixed_step_s = sim.GetDouble("fixed_step_s", 0.0);
+    if (c.sim.integrator.fixed_step_s > 0) {
+      const double n = c.sim.control_step_s / c.sim.integrator.fixed_step_s;
+      if (n < 1 - 1e-9 || std::abs(n - std::round(n)) > 1e-9)
+        sim["fixed_step_s"].Fail("key 'simulation.fixed_step_s': " + sim["fixed_step_s"].Text() +
+                                 " s does not divide the control step");
+    }
+    c.sim.integrator.min_step_s = sim.GetDouble("min_step_s", c.sim.integrator.min_step_s);
+    c.sim.integrator.max_steps_per_tick =
+        static_cast<int>(sim.GetInt("max_steps_per_tick", c.sim.integrator.max_steps_per_tick));
   }
-  c.sim.integrator.min_step_s = sim.GetDouble("min_step_s", c.sim.integrator.min_step_s);
-  c.sim.integrator.max_steps_per_tick =
-      static_cast<int>(sim.GetInt("max_steps_per_tick", c.sim.integrator.max_steps_per_tick));
 
   if (!root.Has("telemetry")) root.Set("telemetry", "{}", file);
   ConfigNode tel = root["telemetry"];

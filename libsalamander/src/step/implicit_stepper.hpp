@@ -1,0 +1,103 @@
+#pragma once
+// A velocity-implicit fixed-step integrator for a Simbody tree with compliant point contact on
+// the ground plane z = 0 and stiff joint-level forces (DESIGN 13, issue 12).
+//
+// Simbody still gives the kinematics, the mass matrix and the bias forces; this class replaces
+// only the time integration. Each sub-step of length h solves, by Newton's method on u1,
+//
+//   M(q0) (u1 - u0) = h [ f_explicit(q0, u0) - C(q0, u0) + f_joint(q0 + h u1, u1)
+//                         + sum_c J_c(q0)^T F_c(depth0 - h n.J_c u1, J_c u1) ]
+//
+// then sets q1 = q0 + h N(q0) u1 (quaternions renormalised). f_explicit is whatever the
+// system's own force subsystem applies (gravity, water, test forces); the stiff terms are given
+// to the stepper instead: the contact spheres with their Hunt-Crossley normal force and
+// regularised Coulomb friction (the model's own laws and parameters), and the joint forces
+// (muscle pairs, stops, springs) through JointForceModel. Bias forces C are held at the
+// sub-step's start velocity (DESIGN 13.4).
+//
+// A Newton solve that does not converge is retried in halves (up to max_halvings deep); if it
+// still fails, Advance() throws DivergenceError naming the time, the worst contact or joint
+// and the residual.
+#include <Simbody.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace salamander::step {
+
+/// A contact sphere fixed on a body, touching the ground plane z = 0.
+struct SphereContact {
+  std::string name;
+  SimTK::MobilizedBodyIndex body;
+  SimTK::Vec3 centre;  ///< sphere centre in the body frame, m
+  double radius = 0;   ///< m
+  double mu = 0;       ///< Coulomb friction coefficient
+};
+
+/// The ground's contact law (DESIGN 6): F_n = k d^1.5 (1 - 1.5 c v_z) (>= 0) with d the
+/// penetration and v_z the contact point's upward velocity; F_t = -mu F_n v_t / max(|v_t|, v_t0).
+struct ContactLaw {
+  double stiffness = 0;            ///< k, N/m^1.5
+  double dissipation = 0;          ///< c, s/m
+  double transition_velocity = 0;  ///< v_t0, m/s
+};
+
+/// Forces on single mobilities, each a function of its own q and u only.
+class JointForceModel {
+ public:
+  virtual ~JointForceModel() = default;
+  /// Adds, for every mobility i the model drives, f_i(q_i, u_i) to f[i], and df_i/dq_i and
+  /// df_i/du_i to dfdq[i] and dfdu[i] (all three u-sized; q_i is the coordinate whose rate is
+  /// u_i). `s` is the sub-step's start state (its discrete variables, e.g. held activations,
+  /// apply); q and u are the trial values (system-sized).
+  virtual void Evaluate(const SimTK::State& s, const SimTK::Vector& q, const SimTK::Vector& u,
+                        SimTK::Vector& f, SimTK::Vector& dfdq, SimTK::Vector& dfdu) const = 0;
+  /// Mobility name for diagnoses ("" if the model does not drive it).
+  virtual std::string MobilityName(int u) const = 0;
+};
+
+struct ImplicitSettings {
+  int max_newton_iterations = 30;
+  int max_halvings = 4;           ///< a failing sub-step is retried in halves this deep
+  double velocity_tolerance = 1e-9;  ///< Newton converged when |du| below this (m/s, rad/s)
+};
+
+struct ImplicitStats {
+  int64_t substeps = 0;           ///< accepted sub-steps (halves count as their own)
+  int64_t newton_iterations = 0;
+  int64_t retries = 0;            ///< sub-steps retried in halves
+  int64_t realizations = 0;       ///< Simbody realizations to Dynamics
+};
+
+class ImplicitStepper {
+ public:
+  ImplicitStepper(const SimTK::MultibodySystem& system, std::vector<SphereContact> contacts,
+                  ContactLaw law, const JointForceModel* joints, ImplicitSettings settings = {});
+
+  /// Advances `s` by `dt` in `substeps` equal sub-steps. On return `s` is realized to Velocity.
+  /// @throws DivergenceError if a sub-step cannot be solved.
+  void Advance(SimTK::State& s, double dt, int substeps);
+
+  /// Ground force on each contact (ground frame, N) as applied over the last sub-step, and
+  /// the contact point it acted at; zero for contacts off the ground.
+  const std::vector<SimTK::Vec3>& applied_contact_forces() const { return force_; }
+  std::vector<SimTK::Vec3>& upd_applied_contact_forces() { return force_; }
+  const std::vector<SphereContact>& contacts() const { return contacts_; }
+  const ImplicitStats& stats() const { return stats_; }
+  ImplicitStats& upd_stats() { return stats_; }
+
+ private:
+  bool SubStep(SimTK::State& s, double h, std::string* why);
+
+  const SimTK::MultibodySystem& system_;
+  const SimTK::SimbodyMatterSubsystem& matter_;
+  std::vector<SphereContact> contacts_;
+  ContactLaw law_;
+  const JointForceModel* joints_;
+  ImplicitSettings settings_;
+  std::vector<SimTK::Vec3> force_;
+  ImplicitStats stats_;
+};
+
+}  // namespace salamander::step

@@ -1,0 +1,279 @@
+// The implicit contact stepper (issue 12, item 6): the production class
+// (libsalamander/src/step/implicit_stepper.*) on small systems whose answers are known in
+// closed form or as invariants.
+#include <gtest/gtest.h>
+
+#include <Simbody.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "salamander/simulation.hpp"
+#include "step/implicit_stepper.hpp"
+
+namespace {
+
+using namespace SimTK;
+using salamander::step::ContactLaw;
+using salamander::step::ImplicitStepper;
+using salamander::step::JointForceModel;
+using salamander::step::SphereContact;
+
+constexpr double kG = 9.81;
+// The model's ground (config/model/salamander.yaml): k, c, v_t.
+const ContactLaw kGround{1e5, 3.0, 0.01};
+
+// A box of mass m on four corner spheres, gravity tilted by `slope` about y (a slope of that
+// angle, seen in the slope's frame), released at the static penetration.
+struct BoxOnSpheres {
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter{system};
+  GeneralForceSubsystem forces{system};
+  MobilizedBody::Free box;
+  std::vector<SphereContact> spheres;
+  State state;
+  double mass = 0.1, radius = 2e-3;
+
+  BoxOnSpheres(double mu, double slope_rad) {
+    const Vec3 half(0.02, 0.01, 0.005);
+    Body::Rigid body(MassProperties(mass, Vec3(0), mass * UnitInertia::brick(half)));
+    box = MobilizedBody::Free(matter.Ground(), Transform(), body, Transform());
+    Force::Gravity(forces, matter, UnitVec3(std::sin(slope_rad), 0, -std::cos(slope_rad)), kG);
+    for (double sx : {-1.0, 1.0})
+      for (double sy : {-1.0, 1.0})
+        spheres.push_back({"corner", box.getMobilizedBodyIndex(), Vec3(sx * half[0], sy * half[1], -half[2]),
+                           radius, mu});
+    state = system.realizeTopology();
+    system.realizeModel(state);
+    // Static penetration of each sphere under a quarter of the normal load.
+    const double load = mass * kG * std::cos(slope_rad) / 4;
+    const double depth = std::pow(load / kGround.stiffness, 2.0 / 3.0);
+    box.setQToFitTranslation(state, Vec3(0, 0, half[2] + radius - depth));
+    system.realize(state, Stage::Velocity);
+  }
+};
+
+// Mean acceleration along x over [t0, t1] of a box sliding from v0 (1 ms ticks, 4 sub-steps).
+double SlideAcceleration(BoxOnSpheres& b, double v0, double t0, double t1, double* creep = nullptr) {
+  ImplicitStepper stepper(b.system, b.spheres, kGround, nullptr);
+  b.box.setUToFitLinearVelocity(b.state, Vec3(v0, 0, 0));
+  double x0 = 0, v_at_t0 = 0;
+  State& s = b.state;
+  const int n1 = static_cast<int>(std::lround(t1 / 1e-3));
+  const int n0 = static_cast<int>(std::lround(t0 / 1e-3));
+  for (int k = 0; k < n1; ++k) {
+    stepper.Advance(s, 1e-3, 4);
+    if (k + 1 == n0) {
+      v_at_t0 = b.box.getBodyOriginVelocity(s)[0];
+      x0 = b.box.getBodyOriginLocation(s)[0];
+    }
+  }
+  const double v1 = b.box.getBodyOriginVelocity(s)[0];
+  if (creep) *creep = (b.box.getBodyOriginLocation(s)[0] - x0) / (t1 - t0);
+  return (v1 - v_at_t0) / (t1 - t0);
+}
+
+TEST(ImplicitStepper, SlidingBoxDeceleratesAtMuG) {
+  const double mu = 0.1;
+  BoxOnSpheres b(mu, 0);
+  const double a = SlideAcceleration(b, 0.2, 0.02, 0.15);
+  std::printf("sliding box: a = %.5f m/s^2, -mu g = %.5f m/s^2\n", a, -mu * kG);
+  EXPECT_NEAR(a, -mu * kG, 0.01 * mu * kG);
+}
+
+TEST(ImplicitStepper, SlopeHoldsAtMuHalfAndSlidesAtMuPointThree) {
+  const double theta = 20 * M_PI / 180;
+  {
+    // mu = 0.5 > tan 20 deg: the box holds, creeping no faster than the regularised friction's
+    // bound v_t F_t / (mu F_n) = v_t tan(theta) / mu.
+    BoxOnSpheres b(0.5, theta);
+    double creep = 0;
+    SlideAcceleration(b, 0.0, 0.2, 0.5, &creep);
+    const double bound = kGround.transition_velocity * std::tan(theta) / 0.5;
+    std::printf("slope, mu 0.5: creep %.5f m/s, bound %.5f m/s\n", creep, bound);
+    EXPECT_GT(creep, 0.0);
+    EXPECT_LE(creep, bound * 1.01);
+  }
+  {
+    BoxOnSpheres b(0.3, theta);
+    const double expected = kG * (std::sin(theta) - 0.3 * std::cos(theta));
+    const double a = SlideAcceleration(b, 0.0, 0.1, 0.3);
+    std::printf("slope, mu 0.3: a = %.5f m/s^2, g (sin - mu cos) = %.5f m/s^2\n", a, expected);
+    EXPECT_NEAR(a, expected, 0.01 * expected);
+  }
+}
+
+TEST(ImplicitStepper, DroppedSphereSettlesAtStaticHuntCrossleyPenetration) {
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  const double m = 0.01, r = 2e-3;
+  Body::Rigid body(MassProperties(m, Vec3(0), m * UnitInertia::sphere(r)));
+  MobilizedBody::Free ball(matter.Ground(), Transform(), body, Transform());
+  Force::Gravity(forces, matter, -ZAxis, kG);
+  State s = system.realizeTopology();
+  system.realizeModel(s);
+  ball.setQToFitTranslation(s, Vec3(0, 0, r + 1e-3));
+  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), Vec3(0), r, 1.0}}, kGround, nullptr);
+  for (int k = 0; k < 1000; ++k) stepper.Advance(s, 1e-3, 4);
+  const double depth = r - ball.getBodyOriginLocation(s)[2];
+  const double expected = std::pow(m * kG / kGround.stiffness, 2.0 / 3.0);
+  std::printf("sphere: depth %.6e m, (mg/k)^(2/3) = %.6e m\n", depth, expected);
+  EXPECT_NEAR(depth, expected, 0.01 * expected);
+  EXPECT_NEAR(stepper.applied_contact_forces()[0][2], m * kG, 1e-3 * m * kG);
+}
+
+// A pin joint with a linear spring-damper, as the stepper sees a muscle pair's passive terms.
+class SpringDamper : public JointForceModel {
+ public:
+  SpringDamper(double k, double d) : k_(k), d_(d) {}
+  void Evaluate(const State&, const Vector& q, const Vector& u, Vector& f, Vector& dfdq, Vector& dfdu) const override {
+    f[0] += -k_ * q[0] - d_ * u[0];
+    dfdq[0] += -k_;
+    dfdu[0] += -d_;
+  }
+  std::string MobilityName(int) const override { return "joint pin"; }
+
+ private:
+  double k_, d_;
+};
+
+struct Oscillator {
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter{system};
+  GeneralForceSubsystem forces{system};
+  MobilizedBody::Pin rod;
+  State state;
+  double inertia;
+  Oscillator() {
+    // A rod of 1 g and 20 mm turning about its end: I = m L^2 / 3.
+    const double m = 1e-3, L = 0.02;
+    inertia = m * L * L / 3;
+    Body::Rigid body(MassProperties(m, Vec3(L / 2, 0, 0), m * UnitInertia::cylinderAlongX(1e-4, L / 2).shiftFromCentroid(Vec3(-L / 2, 0, 0))));
+    rod = MobilizedBody::Pin(matter.Ground(), Transform(), body, Transform());
+    state = system.realizeTopology();
+    system.realizeModel(state);
+  }
+};
+
+// Decay rate (1/s) and the angle after `ticks` ticks of the linear oscillator under the stepper.
+void RunOscillator(double k, double d, int substeps, int ticks, double* q_end, double* decay) {
+  Oscillator o;
+  SpringDamper sd(k, d);
+  ImplicitStepper stepper(o.system, {}, kGround, &sd);
+  o.rod.setOneQ(o.state, 0, 0.1);
+  o.system.realize(o.state, Stage::Velocity);
+  // Energy-like amplitude sqrt(k q^2 + I u^2) at the start and end.
+  auto amplitude = [&](const State& s) {
+    const double q = s.getQ()[0], u = s.getU()[0];
+    return std::sqrt(k * q * q + o.inertia * u * u);
+  };
+  const double a0 = amplitude(o.state);
+  for (int t = 0; t < ticks; ++t) stepper.Advance(o.state, 1e-3, substeps);
+  *q_end = o.state.getQ()[0];
+  *decay = -std::log(amplitude(o.state) / a0) / (ticks * 1e-3);
+}
+
+TEST(ImplicitStepper, DampedJointOscillatorDecaysAsTheDiscreteSchemeSays) {
+  Oscillator probe;
+  const double I = probe.inertia;
+  // Named oscillator: a 1 g, 20 mm rod on a pin (I = m L^2/3) with omega = 200 rad/s and
+  // zeta = 0.05, about the shank-on-knee scale of the model (DESIGN 5).
+  const double omega = 200, zeta = 0.05, k = I * omega * omega, d = 2 * zeta * omega * I;
+  const int substeps = 4;
+  const double h = 1e-3 / substeps;
+  // Backward Euler in u, q from the new u: [q1; u1] = B [q0; u0], decay = -ln|lambda| / h.
+  const double den = 1 + h * d / I + h * h * k / I;
+  const double b11 = 1 - h * h * k / I / den, b12 = h / den, b21 = -h * k / I / den, b22 = 1 / den;
+  const double tr = b11 + b22, det = b11 * b22 - b12 * b21;
+  const std::complex<double> lam = (tr + std::sqrt(std::complex<double>(tr * tr - 4 * det))) / 2.0;
+  const double discrete = -std::log(std::abs(lam)) / h;
+  const double continuous = zeta * omega;
+  double q_end = 0, measured = 0;
+  RunOscillator(k, d, substeps, 200, &q_end, &measured);
+  std::printf("oscillator (omega %.0f rad/s, zeta %.2f, h %.2e s): decay measured %.3f 1/s, "
+              "discrete closed form %.3f 1/s, continuous %.3f 1/s (numerical damping %.3f 1/s, "
+              "h omega^2/2 = %.3f 1/s)\n",
+              omega, zeta, h, measured, discrete, continuous, discrete - continuous, h * omega * omega / 2);
+  EXPECT_NEAR(measured, discrete, 0.05 * discrete);
+}
+
+TEST(ImplicitStepper, ErrorFallsWithTheSubStepAtFirstOrder) {
+  Oscillator probe;
+  const double I = probe.inertia, omega = 200, k = I * omega * omega, d = 2 * 0.05 * omega * I;
+  // Reference: the closed-form continuous solution at t = 0.1 s.
+  const double wd = omega * std::sqrt(1 - 0.05 * 0.05), sigma = 0.05 * omega, T = 0.1;
+  const double exact = 0.1 * std::exp(-sigma * T) * (std::cos(wd * T) + sigma / wd * std::sin(wd * T));
+  std::vector<double> err;
+  for (int sub : {8, 16, 32, 64}) {
+    double q = 0, decay = 0;
+    RunOscillator(k, d, sub, 100, &q, &decay);
+    err.push_back(std::abs(q - exact));
+    std::printf("sub-steps %2d: q(0.1 s) = %.6e, exact %.6e, error %.3e\n", sub, q, exact, err.back());
+  }
+  for (size_t i = 1; i < err.size(); ++i) {
+    const double order = std::log2(err[i - 1] / err[i]);
+    std::printf("observed order %zu: %.3f\n", i, order);
+    EXPECT_GE(order, 0.9);
+  }
+}
+
+TEST(ImplicitStepper, RootQuaternionStaysNormalised) {
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  Body::Rigid body(MassProperties(0.05, Vec3(0), 0.05 * UnitInertia::brick(Vec3(0.03, 0.01, 0.005))));
+  MobilizedBody::Free b(matter.Ground(), Transform(), body, Transform());
+  State s = system.realizeTopology();
+  system.realizeModel(s);
+  b.setQToFitTranslation(s, Vec3(0, 0, 1));
+  b.setUToFitAngularVelocity(s, Vec3(3, 7, 11));  // a tumbling, asymmetric body
+  ImplicitStepper stepper(system, {}, kGround, nullptr);
+  double worst = 0;
+  for (int k = 0; k < 2000; ++k) {
+    stepper.Advance(s, 1e-3, 4);
+    const int q0 = b.getFirstQIndex(s);
+    double n2 = 0;
+    for (int i = 0; i < 4; ++i) n2 += s.getQ()[q0 + i] * s.getQ()[q0 + i];
+    worst = std::max(worst, std::abs(std::sqrt(n2) - 1));
+  }
+  std::printf("quaternion: max |norm - 1| = %.3e over 2000 ticks\n", worst);
+  EXPECT_LE(worst, 1e-12);
+}
+
+TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  const double m = 0.01, r = 2e-3;
+  Body::Rigid body(MassProperties(m, Vec3(0), m * UnitInertia::sphere(r)));
+  MobilizedBody::Free ball(matter.Ground(), Transform(), body, Transform());
+  Force::Gravity(forces, matter, -ZAxis, kG);
+  State s = system.realizeTopology();
+  system.realizeModel(s);
+  // Deep in the ground with an absurd stiffness: no Newton solve converges.
+  ball.setQToFitTranslation(s, Vec3(0, 0, r - 1e-3));
+  ball.setUToFitLinearVelocity(s, Vec3(0.3, 0, -1));
+  const ContactLaw absurd{1e30, 3.0, 0.01};
+  salamander::step::ImplicitSettings settings;
+  settings.max_newton_iterations = 8;
+  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), Vec3(0), r, 1.0}}, absurd, nullptr,
+                          settings);
+  try {
+    for (int k = 0; k < 10; ++k) stepper.Advance(s, 1e-3, 1);
+    FAIL() << "expected a DivergenceError";
+  } catch (const salamander::DivergenceError& e) {
+    const std::string what = e.what();
+    std::printf("diagnosis: %s\n", what.c_str());
+    EXPECT_NE(what.find("t=0.000000 s"), std::string::npos) << what;
+    EXPECT_NE(what.find("failed to converge"), std::string::npos) << what;
+    EXPECT_NE(what.find("contact ball"), std::string::npos) << what;
+    EXPECT_NE(what.find("residual"), std::string::npos) << what;
+  }
+  EXPECT_EQ(stepper.stats().retries, settings.max_halvings);
+}
+
+}  // namespace
