@@ -11,8 +11,13 @@
 #include <string>
 #include <vector>
 
+#include <random>
+
+#include "body/body.hpp"
+#include "salamander/model.hpp"
 #include "salamander/simulation.hpp"
 #include "step/implicit_stepper.hpp"
+#include "step/tree_kinematics.hpp"
 
 namespace {
 
@@ -130,7 +135,7 @@ TEST(ImplicitStepper, DroppedSphereSettlesAtStaticHuntCrossleyPenetration) {
 class SpringDamper : public JointForceModel {
  public:
   SpringDamper(double k, double d) : k_(k), d_(d) {}
-  void Evaluate(const State&, const Vector& q, const Vector& u, Vector& f, Vector& dfdq, Vector& dfdu) const override {
+  void Evaluate(const State&, const double* q, const double* u, double* f, double* dfdq, double* dfdu) const override {
     f[0] += -k_ * q[0] - d_ * u[0];
     dfdq[0] += -k_;
     dfdu[0] += -d_;
@@ -274,6 +279,55 @@ TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
     EXPECT_NE(what.find("residual"), std::string::npos) << what;
   }
   EXPECT_EQ(stepper.stats().retries, settings.max_halvings);
+}
+
+TEST(TreeKinematics, MassMatrixAndStationJacobiansEqualSimbodys) {
+  // The salamander's own tree (Free root, Pins, Universals) in a random posture.
+  const salamander::ModelParams model =
+      salamander::LoadModelFile(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  salamander::body::BodyTree body(model, matter);
+  State s = system.realizeTopology();
+  system.realizeModel(s);
+  body.BindIndices(s);
+  body.Place(system, s, 7, true, true);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(-0.6, 0.6);
+  for (int i = 0; i < s.getNQ(); ++i) s.updQ()[i] += angle(rng);
+  matter.normalizeQuaternions(s);
+  system.realize(s, Stage::Position);
+  ASSERT_TRUE(salamander::step::TreeKinematics::Supports(matter));
+  salamander::step::TreeKinematics kin(matter, s);
+  kin.Update(s);
+  const int n = s.getNU();
+  std::vector<double> M(static_cast<size_t>(n) * n);
+  kin.MassMatrix(M.data());
+  Matrix Ms;
+  matter.calcM(s, Ms);
+  double scale = 0, err = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      scale = std::max(scale, std::abs(Ms(i, j)));
+      err = std::max(err, std::abs(M[i * n + j] - Ms(i, j)));
+    }
+  std::printf("mass matrix: max |M - calcM| = %.3e (max |M| %.3e)\n", err, scale);
+  EXPECT_LE(err, 1e-12 * scale);
+  double jerr = 0;
+  for (const auto& c : body.contacts) {
+    const MobilizedBody& mb = matter.getMobilizedBody(c.body);
+    const Vec3 p = mb.findStationLocationInGround(s, c.centre);
+    std::vector<std::pair<int, Vec3>> cols;
+    kin.StationJacobian(c.body, p, &cols);
+    RowVector_<Vec3> JS;
+    matter.calcStationJacobian(s, c.body, c.centre, JS);
+    std::vector<Vec3> dense(n, Vec3(0));
+    for (const auto& [j, v] : cols) dense[j] = v;
+    for (int j = 0; j < n; ++j) jerr = std::max(jerr, (dense[j] - JS[j]).norm());
+  }
+  std::printf("station Jacobians (12 contacts): max error %.3e m/s per unit u\n", jerr);
+  EXPECT_LE(jerr, 1e-13);
 }
 
 }  // namespace

@@ -23,12 +23,14 @@ void JointTorques::Apply(const State& s, Vector_<SpatialVec>&, Vector& mobility_
   }
 }
 
-void JointTorques::Evaluate(const State& s, const Vector& q, const Vector& u, Vector& f, Vector& dfdq,
-                            Vector& dfdu) const {
-  const Vector& E = slots_.Activations(s);
+void JointTorques::Evaluate(const State& s, const double* q, const double* u, double* f, double* dfdq,
+                            double* dfdu) const {
+  const Vector& Ev = slots_.Activations(s);
+  double E[body::kNumMuscles];
+  for (int i = 0; i < static_cast<int>(body::kNumMuscles); ++i) E[i] = Ev[i];
   for (const body::Joint& j : body_.joints) {
     const double a = j.offset + j.sign * q[j.q], w = j.sign * u[j.u];
-    double tau = MuscleTorqueAt(E, j, a, w);
+    double tau = PairTorque(E, j, a, w);
     // d tau / d angle and d tau / d rate of Eq. 1 (pair) or the spring.
     double ka = -j.mp.gamma, kw = -j.mp.delta;
     if (!j.passive_spring) {

@@ -21,6 +21,10 @@ class JointTorques : public ForceTerm, public step::JointForceModel {
   }
   /// The same at angle a and rate w (rad, rad/s).
   double MuscleTorqueAt(const SimTK::Vector& E, const body::Joint& j, double a, double w) const {
+    return PairTorque(&E[0], j, a, w);
+  }
+  /// The same with activations as a plain array (MuscleNames() order).
+  double PairTorque(const double* E, const body::Joint& j, double a, double w) const {
     const double d = a - j.rest;
     if (j.passive_spring) return -j.mp.gamma * d - j.mp.delta * w;
     const double ea = E[j.muscle_pos], eb = E[j.muscle_neg];
@@ -43,8 +47,8 @@ class JointTorques : public ForceTerm, public step::JointForceModel {
              SimTK::Vector& mobility_forces) const override;
 
   // step::JointForceModel
-  void Evaluate(const SimTK::State& s, const SimTK::Vector& q, const SimTK::Vector& u, SimTK::Vector& f,
-                SimTK::Vector& dfdq, SimTK::Vector& dfdu) const override;
+  void Evaluate(const SimTK::State& s, const double* q, const double* u, double* f, double* dfdq,
+                double* dfdu) const override;
   std::string MobilityName(int u) const override;
 
  private:

@@ -1,10 +1,10 @@
-// The build keeps Simbody's assertions on (-UNDEBUG, DESIGN 12); keep Eigen's off here.
-#define EIGEN_NO_DEBUG 1
 #include "step/implicit_stepper.hpp"
 
-#include <Eigen/Dense>
+#include <memory>
+#include <utility>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <cstdio>
 
@@ -18,10 +18,11 @@ namespace {
 
 // Ground force on one contact at contact-point velocity v (ground frame) for a sub-step of
 // length h, with the penetration depth0 at the sub-step's start, and its Jacobian dF/dv.
-void ContactLawForce(const ContactLaw& law, double mu, double depth0, double h, const Eigen::Vector3d& v,
-                     Eigen::Vector3d* F, Eigen::Matrix3d* G) {
-  F->setZero();
-  G->setZero();
+void ContactLawForce(const ContactLaw& law, double mu, double depth0, double h, const Vec3& v, Vec3* F,
+                     double (*G)[3]) {
+  *F = Vec3(0);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) G[i][j] = 0;
   const double vz = v[2];
   const double d = depth0 - h * vz;
   if (d <= 0) return;
@@ -34,25 +35,25 @@ void ContactLawForce(const ContactLaw& law, double mu, double depth0, double h, 
   const double vx = v[0], vy = v[1], s = std::sqrt(vx * vx + vy * vy);
   const double vt0 = law.transition_velocity;
   (*F)[2] = fn;
-  (*G)(2, 2) = dfn_dvz;
+  G[2][2] = dfn_dvz;
   if (s > vt0) {
     const double tx = vx / s, ty = vy / s, g = mu * fn / s;
     (*F)[0] = -mu * fn * tx;
     (*F)[1] = -mu * fn * ty;
-    (*G)(0, 0) = -g * (1 - tx * tx);
-    (*G)(0, 1) = g * tx * ty;
-    (*G)(1, 0) = g * tx * ty;
-    (*G)(1, 1) = -g * (1 - ty * ty);
-    (*G)(0, 2) = -mu * tx * dfn_dvz;
-    (*G)(1, 2) = -mu * ty * dfn_dvz;
+    G[0][0] = -g * (1 - tx * tx);
+    G[0][1] = g * tx * ty;
+    G[1][0] = g * tx * ty;
+    G[1][1] = -g * (1 - ty * ty);
+    G[0][2] = -mu * tx * dfn_dvz;
+    G[1][2] = -mu * ty * dfn_dvz;
   } else {
     const double g = mu * fn / vt0;
     (*F)[0] = -g * vx;
     (*F)[1] = -g * vy;
-    (*G)(0, 0) = -g;
-    (*G)(1, 1) = -g;
-    (*G)(0, 2) = -mu * vx / vt0 * dfn_dvz;
-    (*G)(1, 2) = -mu * vy / vt0 * dfn_dvz;
+    G[0][0] = -g;
+    G[1][1] = -g;
+    G[0][2] = -mu * vx / vt0 * dfn_dvz;
+    G[1][2] = -mu * vy / vt0 * dfn_dvz;
   }
 }
 
@@ -102,37 +103,73 @@ void ImplicitStepper::Advance(State& s, double dt, int substeps) {
   system_.realize(s, Stage::Velocity);
 }
 
+namespace {
+
+// In-place LU with partial pivoting of the n x n row-major matrix A; solves A x = b into b.
+// False if singular. (Small dense systems: n is the tree's mobility count, ~33.)
+bool LuSolve(int n, double* A, double* b) {
+  for (int k = 0; k < n; ++k) {
+    int p = k;
+    double best = std::abs(A[k * n + k]);
+    for (int i = k + 1; i < n; ++i)
+      if (std::abs(A[i * n + k]) > best) {
+        best = std::abs(A[i * n + k]);
+        p = i;
+      }
+    if (!(best > 0)) return false;
+    if (p != k) {
+      for (int j = 0; j < n; ++j) std::swap(A[k * n + j], A[p * n + j]);
+      std::swap(b[k], b[p]);
+    }
+    const double inv = 1 / A[k * n + k];
+    for (int i = k + 1; i < n; ++i) {
+      const double f = A[i * n + k] * inv;
+      if (f == 0) continue;
+      double* ri = A + i * n;
+      const double* rk = A + k * n;
+      for (int j = k + 1; j < n; ++j) ri[j] -= f * rk[j];
+      b[i] -= f * b[k];
+    }
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double x = b[i];
+    for (int j = i + 1; j < n; ++j) x -= A[i * n + j] * b[j];
+    b[i] = x / A[i * n + i];
+  }
+  return true;
+}
+
+}  // namespace
+
 bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
-  using Eigen::MatrixXd;
-  using Eigen::VectorXd;
   system_.realize(s, Stage::Dynamics);
   ++stats_.realizations;
   const int n = s.getNU();
+  if (!kin_ && TreeKinematics::Supports(matter_)) kin_ = std::make_unique<TreeKinematics>(matter_, s);
   // Explicit generalized forces minus the bias forces: -(C - f_applied).
-  Vector residual;
   matter_.calcResidualForceIgnoringConstraints(s, system_.getMobilityForces(s, Stage::Dynamics),
                                                system_.getRigidBodyForces(s, Stage::Dynamics), Vector(),
-                                               residual);
-  Matrix Ms;
-  matter_.calcM(s, Ms);
-  MatrixXd M(n, n);
-  VectorXd a(n), u0(n);
-  for (int i = 0; i < n; ++i) {
-    a[i] = -residual[i];
-    u0[i] = s.getU()[i];
-    for (int j = 0; j < n; ++j) M(i, j) = Ms(i, j);
+                                               residual_);
+  M_.resize(static_cast<size_t>(n) * n);
+  if (kin_) {
+    kin_->Update(s);
+    kin_->MassMatrix(M_.data());
+  } else {
+    Matrix Ms;
+    matter_.calcM(s, Ms);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) M_[i * n + j] = Ms(i, j);
   }
-  const Eigen::LLT<MatrixXd> Mllt(M);
+  std::vector<double> a(n), u0(n), scale(n);
+  for (int i = 0; i < n; ++i) {
+    a[i] = -residual_[i];
+    u0[i] = s.getU()[i];
+    scale[i] = 1 / M_[i * n + i];  // merit weights: R' diag(M)^-1 R, an energy scale per row
+  }
 
-  // Contacts that may touch during this sub-step, with their Jacobians at the sphere's lowest point.
-  struct Active {
-    size_t index;
-    double depth0;
-    Eigen::Matrix<double, 3, Eigen::Dynamic> J;
-  };
-  std::vector<Active> active;
-  Array_<MobilizedBodyIndex> bodies;
-  Array_<Vec3> stations;
+  // Contacts that may touch during this sub-step, with their Jacobians at the sphere's lowest
+  // point (nonzero columns only).
+  active_.clear();
   for (size_t c = 0; c < contacts_.size(); ++c) {
     force_[c] = Vec3(0);
     const SphereContact& sc = contacts_[c];
@@ -141,71 +178,93 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     const double depth0 = sc.radius - p[2];
     const double vz0 = b.findStationVelocityInGround(s, sc.centre)[2];
     if (std::max(depth0, depth0 - 2 * h * vz0) <= 0) continue;
-    active.push_back({c, depth0, Eigen::Matrix<double, 3, Eigen::Dynamic>(3, n)});
-    bodies.push_back(sc.body);
-    stations.push_back(b.findStationAtGroundPoint(s, p - Vec3(0, 0, sc.radius)));
-  }
-  if (!active.empty()) {
-    Matrix JS;
-    matter_.calcStationJacobian(s, bodies, stations, JS);
-    for (size_t k = 0; k < active.size(); ++k)
-      for (int r = 0; r < 3; ++r)
-        for (int j = 0; j < n; ++j) active[k].J(r, j) = JS(static_cast<int>(3 * k) + r, j);
+    Active ac;
+    ac.index = c;
+    ac.depth0 = depth0;
+    const Vec3 point = p - Vec3(0, 0, sc.radius);
+    if (kin_) {
+      kin_->StationJacobian(sc.body, point, &ac.columns);
+    } else {
+      RowVector_<Vec3> JS;
+      matter_.calcStationJacobian(s, sc.body, b.findStationAtGroundPoint(s, point), JS);
+      for (int j = 0; j < n; ++j)
+        if (JS[j] != Vec3(0)) ac.columns.emplace_back(j, JS[j]);
+    }
+    active_.push_back(std::move(ac));
   }
 
   const Vector q0 = s.getQ();
-  Vector uv(n), qdot, qt(q0.size()), fj(n), Kj(n), Dj(n);
-  std::vector<Eigen::Vector3d> Fc(active.size());
-  std::vector<Eigen::Matrix3d> Gc(active.size());
-  MatrixXd A(n, n);
-  VectorXd R(n);
-  // Residual at u (and, if jac, the Newton matrix).
-  auto evaluate = [&](const VectorXd& u, bool jac) {
-    R = M * (u - u0) - h * a;
-    if (jac) A = M;
+  const int nq = q0.size();
+  Vector uv(n), qdot(nq);
+  std::vector<double> qt(nq), fj(n), Kj(n), Dj(n), q0v(nq);
+  for (int i = 0; i < nq; ++i) q0v[i] = q0[i];
+  std::vector<double> A(static_cast<size_t>(n) * n), R(n), du(n);
+  // Residual at u, its merit and (if jac) the Newton matrix A = dR/du.
+  auto evaluate = [&](const std::vector<double>& u, bool jac) {
+    for (int i = 0; i < n; ++i) {
+      double mu = 0;
+      for (int j = 0; j < n; ++j) mu += M_[i * n + j] * (u[j] - u0[j]);
+      R[i] = mu - h * a[i];
+    }
+    if (jac) A = M_;
     if (joints_) {
       for (int i = 0; i < n; ++i) uv[i] = u[i];
       matter_.multiplyByN(s, false, uv, qdot);
-      for (int i = 0; i < q0.size(); ++i) qt[i] = q0[i] + h * qdot[i];
-      fj = 0;
-      Kj = 0;
-      Dj = 0;
-      joints_->Evaluate(s, qt, uv, fj, Kj, Dj);
+      const double* qd = &qdot[0];
+      for (int i = 0; i < nq; ++i) qt[i] = q0v[i] + h * qd[i];
+      std::fill(fj.begin(), fj.end(), 0.0);
+      std::fill(Kj.begin(), Kj.end(), 0.0);
+      std::fill(Dj.begin(), Dj.end(), 0.0);
+      joints_->Evaluate(s, qt.data(), u.data(), fj.data(), Kj.data(), Dj.data());
       for (int i = 0; i < n; ++i) {
         R[i] -= h * fj[i];
-        if (jac) A(i, i) -= h * (h * Kj[i] + Dj[i]);
+        if (jac) A[i * n + i] -= h * (h * Kj[i] + Dj[i]);
       }
     }
-    for (size_t k = 0; k < active.size(); ++k) {
-      const Eigen::Vector3d v = active[k].J * u;
-      ContactLawForce(law_, contacts_[active[k].index].mu, active[k].depth0, h, v, &Fc[k], &Gc[k]);
-      R.noalias() -= h * active[k].J.transpose() * Fc[k];
-      if (jac) A.noalias() -= h * active[k].J.transpose() * (Gc[k] * active[k].J);
+    for (Active& ac : active_) {
+      Vec3 v(0);
+      for (const auto& [j, c] : ac.columns) v += c * u[j];
+      ContactLawForce(law_, contacts_[ac.index].mu, ac.depth0, h, v, &ac.F, ac.G);
+      if (ac.F[2] == 0) continue;
+      for (const auto& [i, ci] : ac.columns) {
+        R[i] -= h * (ci[0] * ac.F[0] + ci[1] * ac.F[1] + ci[2] * ac.F[2]);
+        if (!jac) continue;
+        // A -= h J' G J over the contact's columns.
+        double cg[3];  // ci' G
+        for (int k = 0; k < 3; ++k) cg[k] = ci[0] * ac.G[0][k] + ci[1] * ac.G[1][k] + ci[2] * ac.G[2][k];
+        for (const auto& [j, cj] : ac.columns) A[i * n + j] -= h * (cg[0] * cj[0] + cg[1] * cj[1] + cg[2] * cj[2]);
+      }
     }
+    double phi = 0;
+    for (int i = 0; i < n; ++i) phi += R[i] * R[i] * scale[i];
+    return phi;
   };
-  // Merit: R' M^-1 R (an energy scale, consistent across translational and rotational rows).
-  auto merit = [&]() { return R.dot(Mllt.solve(R)); };
 
-  VectorXd u = u0;
+  std::vector<double> u = u0, trial(n);
   bool converged = false;
   double last_du = 0;
+  double phi = evaluate(u, true);
   for (int it = 0; it < settings_.max_newton_iterations; ++it) {
     ++stats_.newton_iterations;
-    evaluate(u, true);
-    const double phi0 = merit();
-    const VectorXd du = -A.partialPivLu().solve(R);
-    double alpha = 1;
-    VectorXd trial = u + du;
+    for (int i = 0; i < n; ++i) du[i] = -R[i];
+    if (!LuSolve(n, A.data(), du.data())) break;
+    double alpha = 1, phi_trial = 0;
     for (int ls = 0; ls < 10; ++ls) {
-      evaluate(trial, false);
-      if (merit() <= (1 - 1e-4 * alpha) * phi0 || phi0 == 0) break;
+      for (int i = 0; i < n; ++i) trial[i] = u[i] + alpha * du[i];
+      phi_trial = evaluate(trial, true);
+      if (phi_trial <= (1 - 1e-4 * alpha) * phi || phi == 0) break;
       alpha *= 0.5;
-      trial = u + alpha * du;
     }
     u = trial;
-    last_du = (alpha * du).lpNorm<Eigen::Infinity>();
+    phi = phi_trial;
+    last_du = 0;
+    double unorm = 0;
+    for (int i = 0; i < n; ++i) {
+      last_du = std::max(last_du, std::abs(alpha * du[i]));
+      unorm = std::max(unorm, std::abs(u[i]));
+    }
     if (!std::isfinite(last_du)) break;
-    if (last_du < settings_.velocity_tolerance * (1 + u.lpNorm<Eigen::Infinity>())) {
+    if (last_du < settings_.velocity_tolerance * (1 + unorm)) {
       converged = true;
       break;
     }
@@ -214,35 +273,35 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     // Name the largest residual row: a contact's or a joint's mobility.
     evaluate(u, false);
     int worst = 0;
-    R.cwiseAbs().maxCoeff(&worst);
+    for (int i = 1; i < n; ++i)
+      if (!(std::abs(R[i]) <= std::abs(R[worst]))) worst = i;
     std::string where = joints_ ? joints_->MobilityName(worst) : "";
     double best = 0;
-    for (size_t k = 0; k < active.size(); ++k) {
-      const double w = active[k].J.col(worst).norm();
-      if (w > best) {
-        best = w;
-        where = "contact " + contacts_[active[k].index].name;
-      }
-    }
+    for (const Active& ac : active_)
+      for (const auto& [j, c] : ac.columns)
+        if (j == worst && c.norm() > best) {
+          best = c.norm();
+          where = "contact " + contacts_[ac.index].name;
+        }
     char buf[200];
     std::snprintf(buf, sizeof buf, "residual %.3g at mobility %d (%s), last update %.3g after %d iterations",
-                  R.lpNorm<Eigen::Infinity>(), worst, where.empty() ? "body" : where.c_str(), last_du,
+                  std::abs(R[worst]), worst, where.empty() ? "body" : where.c_str(), last_du,
                   settings_.max_newton_iterations);
     *why = buf;
     return false;
   }
-  // Accept: the forces that acted, then q1 = q0 + h N(q0) u1.
-  evaluate(u, false);
-  for (size_t k = 0; k < active.size(); ++k) force_[active[k].index] = Vec3(Fc[k][0], Fc[k][1], Fc[k][2]);
+  // Accept: the forces that acted (evaluated at the accepted u), then q1 = q0 + h N(q0) u1.
+  for (const Active& ac : active_) force_[ac.index] = Vec3(ac.F[0], ac.F[1], ac.F[2]);
   for (int i = 0; i < n; ++i) uv[i] = u[i];
   matter_.multiplyByN(s, false, uv, qdot);
   Vector q1 = q0;
   for (int i = 0; i < q1.size(); ++i) q1[i] += h * qdot[i];
   s.updTime() += h;
   system_.realize(s, Stage::Time);
+  if (kin_) kin_->NormalizeQuaternions(&q1[0]);
   s.updQ() = q1;
   s.updU() = uv;
-  matter_.normalizeQuaternions(s);
+  if (!kin_) matter_.normalizeQuaternions(s);
   ++stats_.substeps;
   return true;
 }

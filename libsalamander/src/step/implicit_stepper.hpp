@@ -21,8 +21,12 @@
 #include <Simbody.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "step/tree_kinematics.hpp"
 
 namespace salamander::step {
 
@@ -51,8 +55,9 @@ class JointForceModel {
   /// df_i/du_i to dfdq[i] and dfdu[i] (all three u-sized; q_i is the coordinate whose rate is
   /// u_i). `s` is the sub-step's start state (its discrete variables, e.g. held activations,
   /// apply); q and u are the trial values (system-sized).
-  virtual void Evaluate(const SimTK::State& s, const SimTK::Vector& q, const SimTK::Vector& u,
-                        SimTK::Vector& f, SimTK::Vector& dfdq, SimTK::Vector& dfdu) const = 0;
+  /// (Plain arrays: Simbody's Vector element access is out of line in Debian's build.)
+  virtual void Evaluate(const SimTK::State& s, const double* q, const double* u, double* f, double* dfdq,
+                        double* dfdu) const = 0;
   /// Mobility name for diagnoses ("" if the model does not drive it).
   virtual std::string MobilityName(int u) const = 0;
 };
@@ -98,6 +103,18 @@ class ImplicitStepper {
   ImplicitSettings settings_;
   std::vector<SimTK::Vec3> force_;
   ImplicitStats stats_;
+  // Scratch, rebuilt every sub-step.
+  struct Active {
+    size_t index = 0;
+    double depth0 = 0;
+    std::vector<std::pair<int, SimTK::Vec3>> columns;  // the contact point's Jacobian, nonzero columns
+    SimTK::Vec3 F;                                     // force at the last evaluation, N
+    double G[3][3] = {};                               // dF/dv there (SimTK::Mat33 trips gcc's -Warray-bounds)
+  };
+  std::unique_ptr<TreeKinematics> kin_;  // null: Simbody's calcM and station Jacobians
+  std::vector<Active> active_;
+  std::vector<double> M_;
+  SimTK::Vector residual_;
 };
 
 }  // namespace salamander::step
