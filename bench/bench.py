@@ -67,6 +67,12 @@ SETTINGS = [
      ["simulation.integrator=semi_explicit_euler", "simulation.fixed_step_s=0.00025"],
      ["simulation.integrator=semi_explicit_euler", "simulation.fixed_step_s=6.25e-05"]),
 ]
+IMPLICIT = ["simulation.integrator=implicit_euler"]
+IMPLICIT_CONVERGED = IMPLICIT + ["simulation.substeps_ground=64", "simulation.substeps_water=64"]
+SETTINGS += [
+    ("implicit_euler, 4 sub-steps", {}, IMPLICIT, IMPLICIT_CONVERGED),
+    ("implicit_euler fast, 1 sub-step", {}, IMPLICIT + ["simulation.substeps_ground=1"], IMPLICIT_CONVERGED),
+]
 SETTINGS_CONFIGS = ["walking", "trotting"]
 MUJOCO_VERSION = "4.0.1"
 LIMBS = ("lf", "rf", "lh", "rh")
