@@ -512,6 +512,21 @@ TEST(Metrics, UprightFromQuaternionsWhenNoDorsalZ) {
   EXPECT_THROW(ComputeMetrics(s, WalkOptions()), std::invalid_argument);
 }
 
+// A corrupt time in a damaged log (e.g. the last sample at 8.6e8 s) must be an error, not a
+// billion-iteration cycle loop (salamander-analyze on a fuzzed log).
+TEST(Metrics, MoreThanAMillionCyclesIsAnError) {
+  std::vector<Sample> s = MakeWalk(kWalkV, 101);
+  s.back().time_s = 0.2 * 4294967296.0;  // a flipped exponent byte of 0.2
+  try {
+    ComputeMetrics(s, WalkOptions());
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected at most 1000000 cycles"), std::string::npos) << e.what();
+  }
+  s.back().time_s = 0.1 + 0.5 * salamander::kMetricsMaxCycles - 1;  // just inside
+  EXPECT_NO_THROW(ComputeMetrics(s, WalkOptions()));
+}
+
 // --- (5) water ---------------------------------------------------------------------------
 
 TEST(Metrics, WaterHasNoGaitAndJsonNulls) {

@@ -22,9 +22,19 @@ the venv that scripts/setup.sh makes) when it is importable. Otherwise, as a doc
 fallback, a small built-in reader of the LCM log format is used, so that only numpy is
 required. ``log.reader`` says which one read the file: ``"lcm"`` (lcm.EventLog) or
 ``"python"`` (built-in). ``read(path, backend="lcm")`` insists on the wheel.
+
+Before either reader sees the file, check_framing() checks its event framing (the same rules and
+messages as the C++ salamander::CheckLogFraming): a corrupt log raises LogError naming the byte
+offset, the event and what was wrong; a log cut short by a killed writer is read up to its last
+whole event, with a LogCutShortWarning.
+
+As a command, ``python -m salamander.log [--check] LOG...`` reads (or, with --check, only checks)
+each log: exit 0 if all are readable (ok or cut short, with a warning on stderr), 1 otherwise.
 """
 import math
 import struct
+import sys
+import warnings
 
 import numpy as np
 
@@ -35,8 +45,9 @@ from .muscle_activation_t import muscle_activation_t
 from .trial_end_t import trial_end_t
 from .trial_record_t import trial_record_t
 
-__all__ = ["read", "TelemetryLog", "LogError", "LIMB_NAMES", "END_STATUSES", "CHANNELS",
-           "DEFAULT_PREFIX", "READERS", "lcm_available"]
+__all__ = ["read", "check_framing", "Framing", "TelemetryLog", "LogError", "LogCutShortWarning",
+           "LIMB_NAMES", "END_STATUSES", "CHANNELS", "DEFAULT_PREFIX", "READERS", "VERDICTS",
+           "lcm_available", "main"]
 
 DEFAULT_PREFIX = "SAL_"
 #: Order of the four feet in every (N, 4, ...) array.
@@ -62,7 +73,8 @@ _RECORD_FIELDS = ("config_text", "config_hash", "controller_name", "controller_p
 
 
 class LogError(ValueError):
-    """The log cannot be opened or holds a message that cannot be decoded."""
+    """The log cannot be opened, its framing is corrupt, or it holds a message that cannot be
+    decoded. The message names the file."""
 
 
 class TelemetryLog:
@@ -82,14 +94,16 @@ class TelemetryLog:
     joint_names, muscle_names, record_utime.
 
     End: end_status ("" if no TRIAL_END), end_diagnosis, end_time_s (NaN if absent), end_utime.
-    Also channel_counts (events per channel, every channel of the file), path, prefix, and
+    Also channel_counts (events per channel, every channel of the file), path, prefix,
     reader: "lcm" if the events were read with lcm.EventLog (PyPI wheel), "python" if with the
-    built-in reader.
+    built-in reader, and framing: the file's Framing (verdict "ok", or "cut_short" when it was
+    read up to its last whole event).
     """
 
     def __init__(self):
         self.path = None
         self.reader = None
+        self.framing = None
         self.prefix = DEFAULT_PREFIX
         self.has_record = False
         self.record_utime = None
@@ -121,50 +135,181 @@ class TelemetryLog:
                 % (self.path, len(self), self.controller_name, self.end_status))
 
 
-# --- event sources ---------------------------------------------------------------------------
+# --- framing check (the same rules and messages as salamander::CheckLogFraming) -------------
 
-_SYNC = 0xEDA1DA01
-_HEADER = struct.Struct(">qqii")  # eventnum, timestamp, channel length, data length
+#: Sync word that starts every LCM log event.
+SYNC_WORD = 0xEDA1DA01
+#: Bytes of an event header: sync word, event number, timestamp, channel and data lengths.
+EVENT_HEADER_BYTES = 4 + 8 + 8 + 4 + 4
+#: Longest channel name accepted, bytes (LCM itself allows 63).
+MAX_CHANNEL_BYTES = 256
+#: Largest event payload accepted, bytes (256 MiB; our largest message is a few kB).
+MAX_DATA_BYTES = 256 * 1024 * 1024
+#: Verdicts of check_framing.
+VERDICTS = ("ok", "cut_short", "corrupt")
 
 
-def _events_python(path):
+class LogCutShortWarning(UserWarning):
+    """read() found a log cut short (its writer killed mid-event) and read it to its last
+    whole event."""
+
+
+class Framing:
+    """What check_framing found. verdict: "ok", "cut_short" (whole events, then one incomplete
+    event at the end of the file) or "corrupt" (bad framing before the end of the file).
+    complete_events: whole valid events from the start; file_bytes; offset: cut short: first
+    byte of the incomplete event, corrupt: the bad field; what: what was wrong ("" if ok);
+    message: the sentence both readers report."""
+
+    def __init__(self):
+        self.verdict = "ok"
+        self.complete_events = 0
+        self.file_bytes = 0
+        self.offset = 0
+        self.what = ""
+        self.message = ""
+
+    def __repr__(self):
+        return "<Framing %s: %s>" % (self.verdict, self.message)
+
+
+def check_framing(path):
+    """Checks the event framing of the LCM log at `path`, reading only the event headers.
+
+    Rules, event by event (docs/telemetry.md, "Corrupt and cut-short logs"; C++:
+    salamander::CheckLogFraming): sync word 0xEDA1DA01; event number = its position (0, 1, 2,
+    ... in file order, as liblcm's writer numbers them); channel length 1..MAX_CHANNEL_BYTES;
+    data length 0..MAX_DATA_BYTES; the channel's bytes printable ASCII (0x20..0x7E). The sync word and the event number are checked on the bytes
+    present, the lengths once complete. A last event that runs past the end of the file with
+    every field present so far valid is "cut_short"; any other violation is "corrupt". An empty
+    file is ok. Returns a Framing; raises LogError if the file cannot be opened or read.
+    """
+    try:
+        f = open(path, "rb")
+    except OSError as e:
+        raise LogError("cannot open log '%s': %s" % (path, e.strerror)) from e
+    r = Framing()
+    quoted = "log '%s'" % (path,)
+
+    def corrupt(offset, event, what):
+        r.verdict, r.offset, r.what = "corrupt", offset, what
+        r.message = "%s is corrupt at byte offset %d (event %d): %s" % (quoted, offset, event, what)
+        return r
+
+    def cut_short(start, event, what):
+        r.verdict, r.offset = "cut_short", start
+        r.what = "event %d at byte offset %d is incomplete (%s)" % (event, start, what)
+        if event == 0:
+            r.message = "%s is cut short before its first event: %s; it holds no event" % (quoted, r.what)
+        else:
+            r.message = "%s is cut short after event %d: %s; read up to event %d" % (
+                quoted, event - 1, r.what, event - 1)
+        return r
+
+    def hexa(b):
+        return "0x" + b.hex().upper()
+
+    with f:
+        try:
+            f.seek(0, 2)
+            r.file_bytes = size = f.tell()
+            pos = n = 0
+            while pos < size:
+                left = size - pos
+                f.seek(pos)
+                h = f.read(min(left, EVENT_HEADER_BYTES))
+                if len(h) != min(left, EVENT_HEADER_BYTES):
+                    raise OSError(0, "short read")
+                header_cut = "the file ends after %d bytes, inside its %d-byte header" % (
+                    left, EVENT_HEADER_BYTES)
+                sync = struct.pack(">I", SYNC_WORD)
+                got = h[:4]
+                if got != sync[:len(got)]:
+                    if len(got) == 4:
+                        return corrupt(pos, n, "bad sync word %s, expected 0xEDA1DA01" % hexa(got))
+                    return corrupt(pos, n, "sync word starts %s (the file ends after %d of its 4 bytes), "
+                                   "expected 0xEDA1DA01" % (hexa(got), len(got)))
+                if len(h) <= 4:
+                    return cut_short(pos, n, header_cut)
+                want = struct.pack(">q", n)
+                got = h[4:12]
+                if got != want[:len(got)]:
+                    expected = ", expected %d (events are numbered 0, 1, 2, ... in file order)" % n
+                    if len(got) == 8:
+                        return corrupt(pos + 4, n, "event number %d%s" % (struct.unpack(">q", got)[0], expected))
+                    return corrupt(pos + 4, n, "event number starts %s (the file ends after %d of its 8 bytes)%s"
+                                   % (hexa(got), len(got), expected))
+                # The timestamp may hold any value; the lengths are checked once complete.
+                if len(h) < 24:
+                    return cut_short(pos, n, header_cut)
+                channel_len = struct.unpack(">i", h[20:24])[0]
+                if not 1 <= channel_len <= MAX_CHANNEL_BYTES:
+                    return corrupt(pos + 20, n, "channel length %d, expected 1 to %d"
+                                   % (channel_len, MAX_CHANNEL_BYTES))
+                if len(h) < 28:
+                    return cut_short(pos, n, header_cut)
+                data_len = struct.unpack(">i", h[24:28])[0]
+                if not 0 <= data_len <= MAX_DATA_BYTES:
+                    return corrupt(pos + 24, n, "data length %d, expected 0 to %d" % (data_len, MAX_DATA_BYTES))
+                # The channel's bytes present must be printable ASCII (the lcm wheel decodes
+                # them as UTF-8 and raises on anything else).
+                channel = f.read(min(left - 28, channel_len))
+                for i, c in enumerate(channel):
+                    if not 0x20 <= c <= 0x7E:
+                        return corrupt(pos + 28 + i, n, "channel byte %s at position %d is not printable "
+                                       "ASCII (0x20 to 0x7E)" % (hexa(bytes([c])), i))
+                total = EVENT_HEADER_BYTES + channel_len + data_len
+                if left < total:
+                    return cut_short(pos, n, "the file ends after %d of its %d bytes" % (left, total))
+                pos += total
+                n += 1
+                r.complete_events = n
+        except OSError as e:
+            raise LogError("cannot read log '%s': %s" % (path, e.strerror or e)) from e
+    r.message = "%s: ok, %d %s" % (quoted, n, "event" if n == 1 else "events")
+    return r
+
+
+# --- event sources: both read exactly the `count` whole events check_framing found ----------
+
+_HEADER = struct.Struct(">Iqqii")  # sync word, eventnum, timestamp, channel length, data length
+
+
+def _events_python(path, count):
     """Yields (eventnum, channel, data) with a built-in reader of the LCM event log format."""
     try:
         f = open(path, "rb")
     except OSError as e:
-        raise LogError("cannot open log %r: %s" % (path, e.strerror)) from e
+        raise LogError("cannot open log '%s': %s" % (path, e.strerror)) from e
     with f:
-        while True:
-            # Find the sync word (the C reader resynchronises the same way).
-            word = f.read(4)
-            if len(word) < 4:
-                return
-            while struct.unpack(">I", word)[0] != _SYNC:
-                b = f.read(1)
-                if not b:
-                    return
-                word = word[1:] + b
+        for _ in range(count):
             header = f.read(_HEADER.size)
             if len(header) < _HEADER.size:
-                return
-            eventnum, _timestamp, channel_len, data_len = _HEADER.unpack(header)
-            if channel_len < 0 or data_len < 0:
-                return
+                raise LogError("log '%s' changed while it was read" % (path,))
+            _sync, eventnum, _timestamp, channel_len, data_len = _HEADER.unpack(header)
             channel = f.read(channel_len)
             data = f.read(data_len)
             if len(channel) < channel_len or len(data) < data_len:
-                return  # truncated last event: the writer stopped mid-write
+                raise LogError("log '%s' changed while it was read" % (path,))
             yield eventnum, channel.decode("utf-8", "replace"), data
 
 
-def _events_lcm(path):
+def _events_lcm(path, count):
     import lcm  # noqa: PLC0415  (optional dependency)
+    if count == 0:
+        return
     try:
         log = lcm.EventLog(path, "r")
     except (IOError, OSError, ValueError) as e:
-        raise LogError("cannot open log %r: %s" % (path, e)) from e
+        raise LogError("cannot open log '%s': %s" % (path, e)) from e
     try:
-        for event in log:
+        for i in range(count):
+            try:
+                event = log.read_next_event()
+            except Exception as e:  # noqa: BLE001  (the wheel's reader: report it with the file)
+                raise LogError("log '%s': lcm.EventLog cannot read event %d: %s" % (path, i, e)) from e
+            if event is None:
+                raise LogError("log '%s' changed while it was read" % (path,))
             yield event.eventnum, event.channel, event.data
     finally:
         log.close()
@@ -200,10 +345,13 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
     path: LCM event log. prefix: channel prefix the writer used (default "SAL_").
     backend: "lcm" (lcm.EventLog of the PyPI wheel), "python" (built-in reader) or None (lcm if
     importable). The returned log's `reader` says which one was used.
-    Returns a TelemetryLog. Raises LogError if the file cannot be opened, a message cannot be
-    decoded, the array sizes change within the log, or it holds several TRIAL_RECORDs
-    (several trials: use one log per trial); ImportError if backend="lcm" and the lcm module
-    cannot be imported.
+    The framing is checked first (check_framing): a log cut short (its writer killed mid-event)
+    is read up to its last whole event, with a LogCutShortWarning whose text is
+    `log.framing.message` ("log '...' is cut short after event N: ...").
+    Returns a TelemetryLog. Raises LogError (naming the file) if the file cannot be opened, its
+    framing is corrupt (byte offset, event, what was wrong), a message cannot be decoded, the
+    array sizes change within the log, or it holds several TRIAL_RECORDs (several trials: use
+    one log per trial); ImportError if backend="lcm" and the lcm module cannot be imported.
     """
     if backend is None:
         backend = "lcm" if lcm_available() else "python"
@@ -211,13 +359,22 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
         if not lcm_available():
             raise ImportError("the lcm module (PyPI wheel `lcm`, with lcm.EventLog) cannot be "
                               "imported: run scripts/setup.sh, which installs it in its venv")
-        events = _events_lcm(path)
+        source = _events_lcm
     elif backend == "python":
-        events = _events_python(path)
+        source = _events_python
     else:
         raise ValueError("backend must be 'lcm', 'python' or None, not %r" % (backend,))
+    # The lcm wheel trusts the lengths in the file: check the framing first, and hand it only
+    # the whole events.
+    framing = check_framing(path)
+    if framing.verdict == "corrupt":
+        raise LogError(framing.message)
+    if framing.verdict == "cut_short":
+        warnings.warn(framing.message, LogCutShortWarning, stacklevel=2)
+    events = source(path, framing.complete_events)
 
     out = TelemetryLog()
+    out.framing = framing
     out.path = str(path)
     out.prefix = prefix
     out.reader = backend
@@ -244,7 +401,7 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
         suffix, cls = channels[channel]
         try:
             msg = cls.decode(data)
-        except (ValueError, struct.error, UnicodeDecodeError) as e:
+        except (ValueError, struct.error, UnicodeDecodeError, OverflowError, MemoryError) as e:
             raise LogError("log %r: event %d on channel %s is not a valid %s (%s)"
                            % (path, eventnum, channel, cls.__name__, e)) from e
         if suffix == "BODY_STATE":
@@ -317,3 +474,52 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
     out.controller_names = names
     out.controller_values = values
     return out
+
+
+# --- command line ----------------------------------------------------------------------------
+
+def main(argv=None):
+    """python -m salamander.log [--check] [--prefix P] [--backend lcm|python] LOG...
+
+    --check: print "VERDICT MESSAGE" per log (check_framing; the C++ check prints the same
+    lines). Otherwise read each log and print one line about it. Warnings (a log cut short) and
+    errors go to stderr, prefixed "salamander.log: ". Exit 0 if every log is readable (ok or
+    cut short), 1 if one is not (corrupt, undecodable, unopenable) or the arguments are bad.
+    """
+    import argparse  # noqa: PLC0415
+
+    class Parser(argparse.ArgumentParser):
+        def error(self, message):  # bad input is exit 1 (argparse would exit 2)
+            self.print_usage(sys.stderr)
+            self.exit(1, "salamander.log: error: %s\n" % message)
+
+    ap = Parser(prog="python -m salamander.log", description="Check or read libsalamander logs.")
+    ap.add_argument("logs", nargs="+", metavar="LOG")
+    ap.add_argument("--check", action="store_true", help="only check the framing")
+    ap.add_argument("--prefix", default=DEFAULT_PREFIX)
+    ap.add_argument("--backend", choices=READERS)
+    a = ap.parse_args(argv)
+    status = 0
+    for path in a.logs:
+        try:
+            if a.check:
+                fr = check_framing(path)
+                print("%s %s" % (fr.verdict, fr.message))
+                if fr.verdict == "corrupt":
+                    status = 1
+                continue
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", LogCutShortWarning)
+                log = read(path, prefix=a.prefix, backend=a.backend)
+            for w in caught:
+                print("salamander.log: warning: %s" % w.message, file=sys.stderr)
+            print("log '%s': %s, %d samples, end %r, reader %s"
+                  % (path, log.framing.verdict, len(log), log.end_status, log.reader))
+        except (LogError, ImportError) as e:
+            print("salamander.log: %s" % e, file=sys.stderr)
+            status = 1
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

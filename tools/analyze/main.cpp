@@ -21,9 +21,16 @@ phase in the cycle window), uprightness and cost of transport: as a table, and w
 as JSON with the same stable keys as salamander-sim --summary-json (docs/metrics.md). The cycle
 period, environment and turning window come from the trial record in the log.
 
-exit status: 0 ok; 1 bad input (missing or unreadable log, no trial record, no samples, bad
-option, output not writable).
+A log cut short (the writer was killed in the middle of its last event) is analysed up to its
+last whole event, with a warning on stderr ("log 'LOG' is cut short after event N: ..."); a
+corrupt log (bad framing before the end of the file) is an error naming the byte offset, the
+event and what was wrong (docs/telemetry.md, "Corrupt and cut-short logs").
+
+exit status: 0 ok (also for a log cut short); 1 bad input (missing, unreadable or corrupt log,
+no trial record, no samples, bad option, output not writable).
 )";
+
+std::string g_log;  // the log being analysed, for error messages
 
 int Run(int argc, char** argv) {
   std::string log, json, prefix = salamander::kDefaultChannelPrefix, model = "model/salamander";
@@ -46,7 +53,11 @@ int Run(int argc, char** argv) {
     else log = a;
   }
   if (log.empty()) throw std::invalid_argument("no log given (see --help)");
+  g_log = log;
   const salamander::LogContents c = salamander::ReadLog(log, prefix);
+  if (c.framing.verdict == salamander::LogVerdict::kCutShort) {
+    std::fprintf(stderr, "salamander-analyze: warning: %s\n", c.framing.message.c_str());
+  }
   if (!c.has_record) throw std::runtime_error("log '" + log + "' has no " + prefix + "TRIAL_RECORD");
   if (c.samples.empty()) throw std::runtime_error("log '" + log + "' has no samples");
   const salamander::TrialConfig cfg =
@@ -102,7 +113,10 @@ int main(int argc, char** argv) {
   try {
     return Run(argc, argv);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "salamander-analyze: %s\n", e.what());
+    std::string what = e.what();
+    // Every failure after the log is named says which log (e.g. a corrupt value in it).
+    if (!g_log.empty() && what.find(g_log) == std::string::npos) what = "log '" + g_log + "': " + what;
+    std::fprintf(stderr, "salamander-analyze: %s\n", what.c_str());
     return 1;
   }
 }

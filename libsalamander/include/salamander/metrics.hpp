@@ -21,6 +21,8 @@ inline constexpr double kMetricsTimeEps = 1e-9;
 inline constexpr double kMetricsMinDisplacement = 1e-9;
 /// Below this distance the cost of transport is undefined (NaN), m.
 inline constexpr double kMetricsMinDistance = 1e-6;
+/// ComputeMetrics refuses samples spanning more cycles than this (a corrupt time or frequency).
+inline constexpr double kMetricsMaxCycles = 1e6;
 
 /// What ComputeMetrics needs to know besides the samples.
 struct MetricsOptions {
@@ -64,8 +66,8 @@ struct Metrics {
 
 /// Computes the metrics of a trial from its samples (in time order, uniformly spaced).
 /// @throws std::invalid_argument if samples is empty, times are not finite and strictly
-///         increasing, an option is out of range, or a sample has neither trunk_dorsal_z nor the
-///         7 segments needed to derive it.
+///         increasing, span more than kMetricsMaxCycles cycles, an option is out of range, or a
+///         sample has neither trunk_dorsal_z nor the 7 segments needed to derive it.
 Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions& options);
 
 /// The stable JSON summary of a trial (keys in docs/metrics.md). Doubles are written with %.17g,

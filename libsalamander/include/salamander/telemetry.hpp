@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "salamander/log_framing.hpp"
 #include "salamander/sample.hpp"
 
 namespace lcm {
@@ -132,15 +133,21 @@ struct LogContents {
   int64_t end_utime = 0;               ///< TRIAL_END utime (0 if absent)
   std::map<std::string, size_t> channel_counts;  ///< events per channel (all channels in the log)
   std::vector<std::vector<std::pair<std::string, double>>> controller_values;  ///< per sample
+  /// The framing check of the file (log_framing.hpp): kOk, or kCutShort when the writer was
+  /// killed mid-event (the contents are then every event up to framing.complete_events, and
+  /// framing.message is the warning to show: "log '...' is cut short after event N: ...").
+  LogFraming framing;
 };
 
 /// Reads a log written by TelemetryWriter (or by lcm-logger from a live stream) back into
 /// samples: every double equals the one written. Sample::foot_down, foot_force_N,
 /// foot_position_m and activation come from the FOOT_CONTACT / MUSCLE_ACTIVATION messages of the
-/// same utime. Channels not starting with prefix are only counted. A truncated last event (the
-/// writer was killed mid-write) ends the log.
-/// @throws TelemetryError naming the path if it cannot be opened, a message cannot be decoded
-///         (names channel and event number), or the log holds more than one TRIAL_RECORD.
+/// same utime. Channels not starting with prefix are only counted. The file's framing is checked
+/// first (CheckLogFraming): a log cut short (a killed writer's incomplete last event) is read up
+/// to its last whole event and says so in LogContents::framing; a corrupt one is an error.
+/// @throws TelemetryError naming the path if it cannot be opened, its framing is corrupt (names
+///         the byte offset, the event and what was wrong), a message cannot be decoded (names
+///         channel and event number), or the log holds more than one TRIAL_RECORD.
 LogContents ReadLog(const std::string& path, const std::string& prefix = kDefaultChannelPrefix);
 
 }  // namespace salamander

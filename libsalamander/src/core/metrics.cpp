@@ -46,6 +46,18 @@ void Validate(const std::vector<Sample>& samples, const MetricsOptions& o) {
   if (!std::isfinite(o.cycle_period_s) || !std::isfinite(o.stimulation_end_s)) {
     throw std::invalid_argument("ComputeMetrics: cycle_period_s and stimulation_end_s must be finite");
   }
+  // The cycle loops (heading, window) run once per cycle: bound them, so that a corrupt time or
+  // frequency read from a damaged log is an error rather than hours of looping.
+  const double period = o.cycle_period_s > 0 ? o.cycle_period_s : 1.0;
+  const double span_s = samples.back().time_s - samples.front().time_s;
+  if (!(span_s / period <= kMetricsMaxCycles)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "ComputeMetrics: the samples span %.9g s, %.3g cycles of %.9g s; expected at "
+                  "most %.0f cycles (a corrupt time or frequency?)",
+                  span_s, span_s / period, period, kMetricsMaxCycles);
+    throw std::invalid_argument(buf);
+  }
   if (!(o.body_length_m > 0) || !std::isfinite(o.body_length_m)) {
     throw std::invalid_argument("ComputeMetrics: body_length_m must be > 0");
   }

@@ -238,10 +238,113 @@ void TelemetryWriter::Close() {
 
 namespace {
 
+// Walks the variable-length fields of an encoded message (after its 8-byte fingerprint) and
+// checks that every count and string length fits in the bytes left, so that the generated
+// decoder never sizes a vector from a count the payload cannot hold: one flipped byte of a count
+// would otherwise ask for gigabytes before the decoder notices the short buffer. The layouts are
+// those of lcmtypes/*.lcm, frozen within a major version.
+class CountWalk {
+ public:
+  CountWalk(const void* data, int32_t size)
+      : p_(static_cast<const unsigned char*>(data)), left_(size) {
+    Skip(8);
+  }
+  void Skip(int64_t n) {
+    if (!ok_ || n < 0 || n > left_) {
+      ok_ = false;
+      return;
+    }
+    p_ += n;
+    left_ -= n;
+  }
+  /// An int32 count of elements of at least min_bytes each; 0 (and not ok) if it cannot fit.
+  int64_t Count(int64_t min_bytes) {
+    const int64_t n = Int32();
+    if (!ok_ || n < 0 || n * min_bytes > left_) {
+      ok_ = false;
+      return 0;
+    }
+    return n;
+  }
+  /// An LCM string: int32 length including the terminating NUL, then the bytes.
+  void String() {
+    const int64_t len = Int32();
+    if (!ok_ || len < 1) {
+      ok_ = false;
+      return;
+    }
+    Skip(len);
+  }
+  void Strings(int64_t n) {
+    for (int64_t i = 0; i < n && ok_; ++i) String();
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  int64_t Int32() {
+    if (!ok_ || left_ < 4) {
+      ok_ = false;
+      return 0;
+    }
+    const uint32_t v = (uint32_t{p_[0]} << 24) | (uint32_t{p_[1]} << 16) |
+                       (uint32_t{p_[2]} << 8) | uint32_t{p_[3]};
+    Skip(4);
+    return static_cast<int32_t>(v);
+  }
+  const unsigned char* p_;
+  int64_t left_;
+  bool ok_ = true;
+};
+
+bool CountsFit(const body_state_t*, CountWalk& w) {
+  w.Skip(16);                       // utime, time_s
+  w.Skip(w.Count(7 * 8) * 7 * 8);   // position_m[S][3], quaternion[S][4]
+  w.Skip(w.Count(2 * 8) * 2 * 8);   // joint_angle_rad[J], joint_rate_rad_s[J]
+  w.Skip(7 * 8);                    // com_m, com_velocity_m_s, heading_rad
+  w.Skip(w.Count(8) * 8);           // trunk_dorsal_z[T]
+  return w.ok();
+}
+bool CountsFit(const muscle_activation_t*, CountWalk& w) {
+  w.Skip(8);
+  w.Skip(w.Count(8) * 8);
+  return w.ok();
+}
+bool CountsFit(const foot_contact_t*, CountWalk& w) { return w.ok(); }  // fixed size
+bool CountsFit(const controller_state_t*, CountWalk& w) {
+  w.Skip(8);
+  const int64_t k = w.Count(5 + 8);  // a string of at least 5 bytes and a double each
+  w.Strings(k);
+  w.Skip(k * 8);
+  return w.ok();
+}
+bool CountsFit(const trial_end_t*, CountWalk& w) {
+  w.Skip(16);
+  w.Strings(2);
+  return w.ok();
+}
+bool CountsFit(const trial_record_t*, CountWalk& w) {
+  w.Skip(8);
+  w.Strings(5);  // config_text .. controller_version
+  w.Skip(8);     // seed
+  w.Strings(2);  // library_version, model_summary
+  w.Skip(24);    // foot_down_threshold_N, control_step_s, telemetry_period_s
+  for (int i = 0; i < 3 && w.ok(); ++i) w.Strings(w.Count(5));  // segment, joint, muscle names
+  return w.ok();
+}
+
 template <class Msg>
 Msg Decode(const lcm::LogEvent& ev, const std::string& path) {
   Msg m;
-  if (m.decode(ev.data, 0, ev.datalen) != ev.datalen) {
+  bool ok = false;
+  CountWalk walk(ev.data, ev.datalen);
+  if (CountsFit(static_cast<const Msg*>(nullptr), walk)) {
+    try {
+      ok = m.decode(ev.data, 0, ev.datalen) == ev.datalen;
+    } catch (const std::exception&) {  // e.g. std::length_error from a corrupt string length
+      ok = false;
+    }
+  }
+  if (!ok) {
     throw TelemetryError("telemetry: log '" + path + "': event " + std::to_string(ev.eventnum) +
                          " on channel " + ev.channel + " is not a valid " +
                          Msg::getTypeName() + " (wrong type or corrupt)");
@@ -252,6 +355,10 @@ Msg Decode(const lcm::LogEvent& ev, const std::string& path) {
 }  // namespace
 
 LogContents ReadLog(const std::string& path, const std::string& prefix) {
+  // liblcm trusts the lengths in the file: check the framing first (log_framing.hpp), and hand
+  // it only the whole events.
+  LogFraming framing = CheckLogFraming(path);
+  if (framing.verdict == LogVerdict::kCorrupt) throw TelemetryError("telemetry: " + framing.message);
   errno = 0;
   lcm::LogFile log(path, "r");
   if (!log.good()) {
@@ -264,7 +371,6 @@ LogContents ReadLog(const std::string& path, const std::string& prefix) {
   const std::string ch_record = prefix + kChannelTrialRecord;
   const std::string ch_end = prefix + kChannelTrialEnd;
 
-  LogContents out;
   std::vector<Sample> samples;
   std::vector<std::vector<std::pair<std::string, double>>> ctrl;
   std::vector<uint8_t> has_body;
@@ -281,7 +387,17 @@ LogContents ReadLog(const std::string& path, const std::string& prefix) {
     return samples.size() - 1;
   };
 
-  while (const lcm::LogEvent* ev = log.readNextEvent()) {
+  LogContents out;
+  out.framing = std::move(framing);
+  int64_t events_read = 0;
+  while (events_read < out.framing.complete_events) {
+    const lcm::LogEvent* ev = log.readNextEvent();
+    if (ev == nullptr) {  // the file changed since the check
+      throw TelemetryError("telemetry: log '" + path + "' ended after " +
+                           std::to_string(events_read) + " events; its framing check counted " +
+                           std::to_string(out.framing.complete_events));
+    }
+    ++events_read;
     ++out.channel_counts[ev->channel];
     const std::string& ch = ev->channel;
     if (ch.compare(0, prefix.size(), prefix) != 0) continue;
