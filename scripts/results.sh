@@ -24,7 +24,8 @@ if [ -z "$from" ]; then
   [ -x "$tool" ] || { echo "results.sh: $tool is not built (cmake --build $build)" >&2; exit 1; }
   from=$build/results
   rm -rf "$from"
-  "$tool" all --out "$from" --jobs "$jobs"
+  # --write-back: the committed turning configs are the last full run's choice (docs/experiments.md).
+  "$tool" all --out "$from" --jobs "$jobs" --write-back
 fi
 for f in report.md results.json; do
   [ -f "$from/$f" ] || { echo "results.sh: $from/$f not found (not a finished salamander-experiment run?)" >&2; exit 1; }

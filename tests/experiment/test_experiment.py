@@ -18,10 +18,22 @@ MODE:
                      --out below a regular file / on a regular file: exit 1, a message naming the
                      value and what was expected, and nothing written.
   write_back         imports the tool; write_back() on a copy of a turning config writes the chosen
-                     strength; with --no-write-back's flag (WRITE_BACK = False) it writes nothing.
+                     strength; with WRITE_BACK = False it writes nothing. main() on `turning` (its
+                     experiment replaced by a stub that writes back a strength): nothing written by
+                     default nor with --no-write-back (a no-op kept for compatibility), the copy
+                     written with --write-back; both flags together are exit 1.
+  timeout            `gaits --quick --duration 1 --trial-timeout 10` through a wrapper simulator
+                     (SALAMANDER_EXPERIMENT_SIM) that runs every trial with the step_hangs plugin
+                     (tests/broken_plugins): it stands, and the trotting trial's step never returns
+                     from 0.1 s on. Expected: exit 0 after about the timeout; the walking trial ok
+                     but its duty factor, speed and feet-down fractions reported missing with the
+                     reason "no complete cycle in the window" (the issue's TypeError); the trotting
+                     trial status timed_out in results.json (row and trial_problems) and report.md;
+                     the simulator the wrapper started is gone (the process group was killed); a
+                     stale "interrupted" results.json from an earlier run is replaced.
 
-Every run passes --no-write-back and writes only below DIR. Only processes started here are
-signalled, by pid.
+Runs pass --no-write-back (a no-op) or nothing, and write only below DIR: no test writes into
+config/trials/. Only processes started here are signalled, by pid.
 """
 import argparse
 import glob
@@ -37,10 +49,12 @@ import sys
 import time
 
 ap = argparse.ArgumentParser()
-ap.add_argument("mode", choices=["jobs_equal_serial", "signals", "bad_input", "write_back"])
+ap.add_argument("mode", choices=["jobs_equal_serial", "signals", "bad_input", "write_back", "timeout"])
 ap.add_argument("--tool", required=True)
 ap.add_argument("--config-dir", required=True)
 ap.add_argument("--work", required=True)
+ap.add_argument("--sim", help="salamander-sim (timeout mode)")
+ap.add_argument("--hang-plugin", help="the step_hangs plugin (timeout mode)")
 A = ap.parse_args()
 failures = []
 
@@ -58,11 +72,11 @@ def fresh(path):
     return path
 
 
-def run(args, timeout=900):
+def run(args, timeout=900, env=None):
     cmd = [A.tool] + args
     print("$ " + " ".join(cmd), flush=True)
     t0 = time.monotonic()
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout)
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=timeout, env=env)
     print("  exit %d after %.1f s; stderr: %s" % (p.returncode, time.monotonic() - t0, p.stderr.strip()[-600:]),
           flush=True)
     return p
@@ -205,6 +219,10 @@ def bad_input():
         ("--duration with turning", ["turning", "--duration", "2", "--no-write-back", "--out", out],
          ["--duration 2", "turning", "5 s"]),
         ("no --out", ["gaits"], ["--out"]),
+        ("--trial-timeout -1", ["gaits", "--trial-timeout", "-1", "--out", out], ["--trial-timeout -1.0", "> 0"]),
+        ("--trial-timeout abc", ["gaits", "--trial-timeout", "abc", "--out", out], ["--trial-timeout", "abc"]),
+        ("--write-back with --no-write-back", ["turning", "--write-back", "--no-write-back", "--out", out],
+         ["--write-back", "--no-write-back", "expected one of them"]),
         ("--out below a regular file", ["gaits", "--out", os.path.join(blocker, "sub")],
          [os.path.join(blocker, "sub"), "cannot write", "Not a directory", "expected a directory"]),
         ("--out is a regular file", ["gaits", "--out", blocker], [blocker, "cannot write", "expected a directory"]),
@@ -259,11 +277,105 @@ def write_back():
     strip = lambda t: [l for l in t.splitlines() if "bend_increment" not in l and "sidestep_amplitude" not in l]
     check(strip(after) == strip(before), "every other line unchanged")
     p = run(["--help"], timeout=60)
-    check(p.returncode == 0 and "--no-write-back" in p.stdout and "--duration" in p.stdout,
-          "--help documents --no-write-back and --duration")
+    check(p.returncode == 0 and all(f in p.stdout for f in ("--write-back", "--no-write-back", "--duration",
+                                                              "--trial-timeout")),
+          "--help documents --write-back, --no-write-back, --duration and --trial-timeout")
+    # main() on turning, whose experiment is a stub that writes a strength back: the flags decide.
+    mod.WRITE_BACK = False
+    calls = []
+
+    def stub(r, quick):
+        calls.append(mod.WRITE_BACK)
+        return {"written_to": mod.write_back("walking", "both", 0.7)}, ["stub"], []
+
+    mod.EXPERIMENTS["turning"] = stub
+    for flags, written in (([], False), (["--no-write-back"], False), (["--write-back"], True)):
+        shutil.copy(src, dst)
+        out = fresh(os.path.join(w, "out"))
+        rc = mod.main(["turning", "--out", out] + flags)
+        changed = open(dst).read() != open(src).read()
+        res = load(os.path.join(out, "results.json"))
+        check(rc == 0 and changed == written and (res["turning"]["written_to"] is not None) == written,
+              "turning %s: exit 0 (got %s), config %s" % (" ".join(flags) or "(no flag)", rc,
+                                                         "written" if written else "untouched"))
+    check(calls == [False, False, True], "WRITE_BACK seen by the experiment: %s" % calls)
+
+
+def timeout():
+    w = fresh(A.work)
+    os.makedirs(w)
+    pids = os.path.join(w, "sim-pids")
+    wrapper = os.path.join(w, "hang-sim.sh")
+    with open(wrapper, "w") as f:
+        f.write("""#!/bin/sh
+# Every trial with the step_hangs plugin: it stands; the trotting trial's step never returns from
+# 0.1 s on. The cycle is the gaits' 500 ms (the plugin reports no frequency), so a 1 s trial has
+# no complete cycle in its window, as in the issue. The simulator is a child of this shell (same
+# process group), so only a kill of the whole group ends it.
+fail=1000000
+case "$*" in *"--config trotting"*) fail=0.1 ;; esac
+"$REAL_SIM" "$@" --controller "$HANG_SO" --set controller.step_hangs.fail_at_s=$fail \
+    --set trial.cycle_period_s=0.5 &
+echo "$! $*" >> "$PIDS"
+wait $!
+""")
+    os.chmod(wrapper, 0o755)
+    env = dict(os.environ, SALAMANDER_EXPERIMENT_SIM=wrapper, REAL_SIM=A.sim, HANG_SO=A.hang_plugin, PIDS=pids)
+    d = os.path.join(w, "out")
+    os.makedirs(d)
+    with open(os.path.join(d, "results.json"), "w") as f:  # a stale file of an interrupted run
+        json.dump({"gaits": {"interrupted": True, "signal": "SIGINT", "finished_trials": []}}, f)
+    limit = 10.0
+    t0 = time.monotonic()
+    p = run(["gaits", "--quick", "--duration", "1", "--jobs", "1", "--trial-timeout", repr(limit), "--out", d],
+            timeout=300, env=env)
+    took = time.monotonic() - t0
+    check(p.returncode == 0, "exit 0 (got %d)" % p.returncode)
+    check("Traceback" not in p.stderr and "TypeError" not in p.stderr, "no Python traceback")
+    check(limit <= took < limit + 120, "the run took %.1f s: the hung trial was stopped at its %g s limit" % (took, limit))
+    check("trial gaits-trotting-seed1 timed out after 10 s" in p.stderr, "stderr warns of the timed-out trial")
+    res_path, rep_path = os.path.join(d, "results.json"), os.path.join(d, "report.md")
+    if not check(os.path.exists(res_path) and os.path.exists(rep_path), "results.json and report.md written"):
+        return
+    res = load(res_path)
+    g = res.get("gaits", {})
+    check("interrupted" not in g, "the stale interrupted results.json was replaced")
+    walk = g.get("walking", {}).get("trials", [{}])[0]
+    trot = g.get("trotting", {}).get("trials", [{}])[0]
+    check(walk.get("status") == "ok", "the walking trial finished ok (%s)" % walk.get("status"))
+    why = "no complete cycle in the window (the window starts at 1 s; the trial ends at 1 s)"
+    check(walk.get("duty_factor") is None and walk.get("missing", {}).get("duty_factor") == why
+          and walk["missing"].get("speed_m_s") == why and walk["missing"].get("support_fraction") == why,
+          "the walking row names its missing metrics and why: %s" % walk.get("missing"))
+    check(trot.get("status") == "timed_out", "the trotting row has status timed_out (%s)" % trot.get("status"))
+    check("the trial timed out after 10 s" in trot.get("missing", {}).get("duty_factor", ""),
+          "the trotting row's metrics are missing because it timed out: %s" % trot.get("missing"))
+    probs = res.get("trial_problems", [])
+    check(len(probs) == 1 and probs[0]["name"] == "gaits-trotting-seed1" and probs[0]["status"] == "timed_out",
+          "results.json trial_problems lists the timed-out trial: %s" % probs)
+    claims = {c["claim"]: c for c in g.get("checks", [])}
+    check(claims and all(c["holds"] is None for c in claims.values()), "claims without a value are not measured")
+    text = open(rep_path).read()
+    check("## Trials that did not finish" in text and "| gaits-trotting-seed1 | timed_out |" in text,
+          "report.md lists the timed-out trial")
+    check("`gaits-walking-seed1`: duty factor, speed, feet-down fractions missing: " + why in text,
+          "report.md says which metrics the walking trial lacks and why")
+    # The simulator the wrapper started for the hung trial is gone: the group was killed.
+    lines = [l.split(" ", 1) for l in open(pids).read().splitlines()]
+    hung = [int(pid) for pid, args in lines if "--config trotting" in args]
+    check(len(lines) == 2 and len(hung) == 1, "the wrapper started two simulators, one trotting: %s" % lines)
+    for pid in hung:
+        try:
+            with open("/proc/%d/stat" % pid) as f:
+                alive = f.read().rsplit(")", 1)[1].split()[0] != "Z"  # a zombie is dead, not yet reaped
+        except OSError:
+            alive = False
+        if alive:  # only our own child's child: clean up, then fail
+            os.kill(pid, signal.SIGKILL)
+        check(not alive, "the hung simulator (pid %d) was killed with its process group" % pid)
 
 
 {"jobs_equal_serial": jobs_equal_serial, "signals": signals, "bad_input": bad_input,
- "write_back": write_back}[A.mode]()
+ "write_back": write_back, "timeout": timeout}[A.mode]()
 print("%d failure(s)" % len(failures))
 sys.exit(1 if failures else 0)
