@@ -55,7 +55,7 @@ fs::path OutFile(const std::string& suffix = ".lcmlog") {
 
 // A whole synthetic trial: record, kSamples samples (4 events each), end = 2 + 4 kSamples events.
 std::string TrialBytes() {
-  const fs::path path = OutDir() / "trial.lcmlog";
+  const fs::path path = OutFile(".trial.lcmlog");  // one per test: ctest runs them in parallel
   {
     TelemetryWriter w("", path.string(), "SAL_");
     salamander::TrialRecord r;
