@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <random>
+#include <tuple>
 
 #include "body/body.hpp"
 #include "salamander/model.hpp"
@@ -111,16 +112,29 @@ TEST(ImplicitStepper, SlopeHoldsAtMuHalfAndSlidesAtMuPointThree) {
   }
 }
 
-TEST(ImplicitStepper, DroppedSphereSettlesAtStaticHuntCrossleyPenetration) {
+// A 10 g sphere of radius 2 mm on a Free mobilizer, under gravity.
+struct Ball {
   MultibodySystem system;
-  SimbodyMatterSubsystem matter(system);
-  GeneralForceSubsystem forces(system);
-  const double m = 0.01, r = 2e-3;
-  Body::Rigid body(MassProperties(m, Vec3(0), m * UnitInertia::sphere(r)));
-  MobilizedBody::Free ball(matter.Ground(), Transform(), body, Transform());
-  Force::Gravity(forces, matter, -ZAxis, kG);
-  State s = system.realizeTopology();
-  system.realizeModel(s);
+  SimbodyMatterSubsystem matter{system};
+  GeneralForceSubsystem forces{system};
+  double m = 0.01, r = 2e-3;
+  MobilizedBody::Free ball;
+  State s;
+  Ball() {
+    Body::Rigid body(MassProperties(m, Vec3(0), m * UnitInertia::sphere(r)));
+    ball = MobilizedBody::Free(matter.Ground(), Transform(), body, Transform());
+    Force::Gravity(forces, matter, -ZAxis, kG);
+    s = system.realizeTopology();
+    system.realizeModel(s);
+  }
+};
+
+TEST(ImplicitStepper, DroppedSphereSettlesAtStaticHuntCrossleyPenetration) {
+  Ball b;
+  MultibodySystem& system = b.system;
+  State& s = b.s;
+  MobilizedBody::Free& ball = b.ball;
+  const double m = b.m, r = b.r;
   ball.setQToFitTranslation(s, Vec3(0, 0, r + 1e-3));
   ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), Vec3(0), r, 1.0}}, kGround, nullptr);
   for (int k = 0; k < 1000; ++k) stepper.Advance(s, 1e-3, 4);
@@ -250,15 +264,11 @@ TEST(ImplicitStepper, RootQuaternionStaysNormalised) {
 }
 
 TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
-  MultibodySystem system;
-  SimbodyMatterSubsystem matter(system);
-  GeneralForceSubsystem forces(system);
-  const double m = 0.01, r = 2e-3;
-  Body::Rigid body(MassProperties(m, Vec3(0), m * UnitInertia::sphere(r)));
-  MobilizedBody::Free ball(matter.Ground(), Transform(), body, Transform());
-  Force::Gravity(forces, matter, -ZAxis, kG);
-  State s = system.realizeTopology();
-  system.realizeModel(s);
+  Ball b;
+  MultibodySystem& system = b.system;
+  State& s = b.s;
+  MobilizedBody::Free& ball = b.ball;
+  const double r = b.r;
   // Deep in the ground with an absurd stiffness: no Newton solve converges.
   ball.setQToFitTranslation(s, Vec3(0, 0, r - 1e-3));
   ball.setUToFitLinearVelocity(s, Vec3(0.3, 0, -1));
