@@ -387,7 +387,7 @@ TEST(PluginSim, BadPluginsExit1) {
   r = Sim("--config standing --duration 0.1 --controller " + Quote(Broken("params")) +
           " --set controller.params.gain=2");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "--set 1");
+  EXPECT_CONTAINS(r.out, "config error: --set 'controller.params.gain=2': parameter 'gain'");
   EXPECT_CONTAINS(r.out, "parameter 'gain'");
   EXPECT_CONTAINS(r.out, "out of range");
   EXPECT_CONTAINS(r.out, Broken("params"));

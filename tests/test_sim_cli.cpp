@@ -219,9 +219,9 @@ TEST(SimCli, BadFlagsExit1NamingTheFlag) {
   const std::vector<Case> cases = {
       {"--bogus", "unknown option '--bogus'"},
       {"--config standing --durration 1", "unknown option '--durration'"},
-      {"--config standing --duration abc", "--duration: expected a number, found 'abc'"},
-      {"--config standing --duration -1", "--duration: expected a positive number"},
-      {"--config standing --seed -3", "--seed: expected a non-negative integer, found '-3'"},
+      {"--config standing --duration abc", "--duration 'abc': key 'trial.duration_s': expected a number, found 'abc'"},
+      {"--config standing --duration -1", "--duration '-1': key 'trial.duration_s': value -1 is out of range; expected a positive number"},
+      {"--config standing --seed -3", "--seed '-3': key 'trial.seed': negative value, found '-3'"},
       {"--config standing --realtime 0", "--realtime: expected a positive factor"},
       {"--config", "--config needs a value"},
       {"--duration 1", "--config is required"},
@@ -239,24 +239,24 @@ TEST(SimCli, BadFlagsExit1NamingTheFlag) {
 TEST(SimCli, BadConfigKeyExit1NamingTheKey) {
   RunResult r = Sim("--config standing --set trial.bogus=1");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "--set 1:0: unknown key 'trial.bogus'");
-  // The second --set is "--set 2".
+  EXPECT_CONTAINS(r.out, "config error: --set 'trial.bogus=1': unknown key 'trial.bogus'");
+  // Each --set is named by its argument.
   r = Sim("--config standing --set trial.seed=2 --set simulation.acuracy=0.1");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "--set 2:0: unknown key 'simulation.acuracy'");
+  EXPECT_CONTAINS(r.out, "config error: --set 'simulation.acuracy=0.1': unknown key 'simulation.acuracy'");
   r = Sim("--config standing --set trial.duration_s=fast");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "--set 1:0: key 'trial.duration_s': expected a number, found 'fast'");
+  EXPECT_CONTAINS(r.out, "config error: --set 'trial.duration_s=fast': key 'trial.duration_s': expected a number, found 'fast'");
   r = Sim("--config standing --set controller.tonic.flexor=1.5");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "--set 1:0: parameter 'flexor' of controller plugin '");
+  EXPECT_CONTAINS(r.out, "config error: --set 'controller.tonic.flexor=1.5': parameter 'flexor' of controller plugin '");
   EXPECT_CONTAINS(r.out, "out of range");
   r = Sim("--config standing --set controller.tonic.flexr=0.5");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_CONTAINS(r.out, "unknown parameter 'flexr'");
   r = Sim("--config standing --set trial.duration_s");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "--set 1:0: expected key=value, found 'trial.duration_s'");
+  EXPECT_CONTAINS(r.out, "config error: --set 'trial.duration_s': expected key=value, found 'trial.duration_s'");
   r = Sim("--config standing --duration 0.01 --quiet --set simulation.integrator=euler");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_CONTAINS(r.out, "unknown integrator 'euler'");

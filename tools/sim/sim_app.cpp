@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "salamander/config.hpp"
+#include "salamander/files.hpp"
 #include "salamander/metrics.hpp"
 #include "salamander/model.hpp"
 #include "salamander/plugin_loader.hpp"
@@ -37,21 +38,23 @@ const char* kHelp = R"(usage: salamander-sim --config FILE|NAME [options]
 
 Runs one trial of the salamander model and prints a summary.
 
-  --config FILE|NAME     trial file, or a name found in the config dirs (e.g. walking)
-  --model FILE|NAME      model file (default: model/salamander.yaml)
+  --config FILE|NAME     trial file (a path: absolute, ./ or ../, or ending in .yaml), or a
+                         name looked up in the config folders below (e.g. walking)
+  --model FILE|NAME      model file or name (default: model/salamander)
   --controller NAME|PATH controller plugin; replaces the config's controller section
                          (its parameters take their defaults unless --set gives them)
   --set KEY=VALUE        override a key of the trial file by its dotted path, e.g.
                          --set controller.prescribed.frequency_Hz=1.5 (repeatable)
-  --duration S           simulated seconds (overrides trial.duration_s)
-  --seed N               seed (overrides trial.seed)
+  --duration S           simulated seconds (overrides trial.duration_s): at least one control
+                         step, at most 1e6 s
+  --seed N               seed (overrides trial.seed): an integer from 0 to 2^64-1
   --summary-json FILE    write the summary as JSON (stable keys)
   --timing-json FILE     write the wall-clock figures as JSON: trial wall time, time inside
                          the controller, integrator steps, attempts and realizations
   --lcm-url URL          publish telemetry to an LCM URL (udpm://, file://...?mode=w, memq://)
   --log FILE             write an LCM log directly (event time = simulated microseconds)
   --realtime R           pace the trial at R x wall time (for live viewing)
-  --snapshot-at T        at simulated time T write a snapshot to --snapshot FILE
+  --snapshot-at T        at simulated time T (within the trial) write a snapshot to --snapshot FILE
   --snapshot FILE
   --resume FILE          continue a trial from a snapshot (same config and options)
   --print-config         print the resolved config (trial, plugin parameters, model) and exit
@@ -62,9 +65,18 @@ Runs one trial of the salamander model and prints a summary.
   --help, --version
 
 Plugins given by name are searched in SALAMANDER_PLUGIN_PATH, then the build tree (when
-running from it), then <prefix>/lib/salamander/plugins. Configs given by name are searched in
-SALAMANDER_CONFIG_PATH, then the source tree (from a build tree), then
-<prefix>/share/salamander/config.
+running from it), then <prefix>/lib/salamander/plugins. A config given by name (no leading /,
+./ or ../, not ending in .yaml or .yml; e.g. walking, trials/walking, model/salamander) is
+looked up as DIR/NAME.yaml, then DIR/trials/NAME.yaml, in these folders in order: each folder
+of SALAMANDER_CONFIG_PATH (colon-separated), the source tree's config/ (only when running from
+the build tree), <prefix>/share/salamander/config. Never in the current directory: write a
+file there as ./NAME.yaml.
+
+Files: outputs (--log, --summary-json, --timing-json, --snapshot) are checked before the trial
+runs: their directories must exist and be writable, no two may be the same file, and none may
+be an input (--config, --model, --resume, the plugin); /dev/null and other character devices
+are exempt. JSON and snapshot files are written to a temporary file and renamed; the log is
+written in place. A write error of any output is an error (exit 1).
 
 Snapshots: --resume restores what --snapshot saved (time, q, u, held activations, heading,
 muscle work, the integrator's predicted next step, the controller's state, the samples so far).
@@ -81,14 +93,20 @@ struct Args {
   std::string config, model = "model/salamander", controller, summary_json, timing_json, lcm_url, log,
                       snapshot, resume;
   std::vector<std::string> sets;
-  double duration = -1, realtime = 0, snapshot_at = -1;
-  int64_t seed = -1;
+  std::string duration, seed;  // as given; checked by the config loader against the key table
+  double realtime = 0, snapshot_at = -1;
   bool print_config = false, list_plugins = false, quiet = false;
   std::string describe_plugin;
 };
 
 [[noreturn]] void Usage(const std::string& msg) {
   throw std::invalid_argument(msg + " (see salamander-sim --help)");
+}
+
+std::string FormatG(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 double ParseNumber(const std::string& flag, const std::string& v) {
@@ -108,7 +126,8 @@ Args Parse(int argc, char** argv, bool* done) {
       return argv[++i];
     };
     if (f == "--help" || f == "-h") {
-      std::cout << kHelp;
+      std::cout << kHelp << "\nConfig folders searched for a name, in order (this installation):\n";
+      for (const auto& d : ConfigSearchPath()) std::cout << "  " << d << "\n";
       *done = true;
       return a;
     } else if (f == "--version") {
@@ -119,23 +138,19 @@ Args Parse(int argc, char** argv, bool* done) {
     else if (f == "--model") a.model = value();
     else if (f == "--controller") a.controller = value();
     else if (f == "--set") a.sets.push_back(value());
-    else if (f == "--duration") {
-      a.duration = ParseNumber(f, value());
-      if (!(a.duration > 0)) Usage("--duration: expected a positive number of seconds");
-    } else if (f == "--seed") {
-      std::string v = value();
-      char* end = nullptr;
-      long long s = std::strtoll(v.c_str(), &end, 10);
-      if (v.empty() || *end || s < 0) Usage("--seed: expected a non-negative integer, found '" + v + "'");
-      a.seed = s;
-    } else if (f == "--summary-json") a.summary_json = value();
+    else if (f == "--duration") a.duration = value();
+    else if (f == "--seed") a.seed = value();
+    else if (f == "--summary-json") a.summary_json = value();
     else if (f == "--timing-json") a.timing_json = value();
     else if (f == "--lcm-url") a.lcm_url = value();
     else if (f == "--log") a.log = value();
     else if (f == "--realtime") {
       a.realtime = ParseNumber(f, value());
       if (!(a.realtime > 0)) Usage("--realtime: expected a positive factor");
-    } else if (f == "--snapshot-at") a.snapshot_at = ParseNumber(f, value());
+    } else if (f == "--snapshot-at") {
+      a.snapshot_at = ParseNumber(f, value());
+      if (a.snapshot_at < 0) Usage("--snapshot-at: expected a time >= 0 s within the trial");
+    }
     else if (f == "--snapshot") a.snapshot = value();
     else if (f == "--resume") a.resume = value();
     else if (f == "--print-config") a.print_config = true;
@@ -213,21 +228,37 @@ int Run(int argc, char** argv) {
   std::signal(SIGTERM, OnSignal);
   const std::string config_path = FindConfigFile(a.config);
   // --controller replaces the controller section: the plugin given, parameters at defaults
-  // unless --set gives them.
+  // unless --set gives them. Then --set in order, then --duration and --seed, all checked by
+  // the loader like the file's own keys.
   ConfigNode root = ConfigNode::LoadFile(config_path);
   if (!a.controller.empty()) root.Set("controller", "{plugin: '" + a.controller + "'}", "--controller");
-  TrialConfig cfg = LoadTrialConfigNode(root, a.sets);
-  if (a.duration > 0) {
-    cfg.duration_s = a.duration;
-    cfg.root["trial"].Set("duration_s", std::to_string(a.duration), "--duration");
-  }
-  if (a.seed >= 0) {
-    cfg.sim.seed = static_cast<uint64_t>(a.seed);
-    cfg.root["trial"].Set("seed", std::to_string(a.seed), "--seed");
+  ApplySetArguments(root, a.sets);
+  if (!a.duration.empty()) root.Set("trial.duration_s", a.duration, "--duration '" + a.duration + "'");
+  if (!a.seed.empty()) root.Set("trial.seed", a.seed, "--seed '" + a.seed + "'");
+  TrialConfig cfg = LoadTrialConfigNode(root);
+  if (a.snapshot_at >= 0) {
+    const double dt = cfg.sim.control_step_s;
+    const long long tick = std::llround(a.snapshot_at / dt), end = std::llround(cfg.duration_s / dt);
+    char buf[256];
+    if (tick > end) {
+      std::snprintf(buf, sizeof buf, "--snapshot-at %s s is past the trial's end (trial.duration_s %s s)",
+                    FormatG(a.snapshot_at).c_str(), FormatG(cfg.duration_s).c_str());
+      Usage(buf);
+    }
+    if (tick < 1) {
+      std::snprintf(buf, sizeof buf, "--snapshot-at %s s is before the end of the first control step (%s s)",
+                    FormatG(a.snapshot_at).c_str(), FormatG(dt).c_str());
+      Usage(buf);
+    }
   }
   const std::string model_path = FindConfigFile(a.model);
   const ModelParams model = LoadModelFile(model_path);
   const std::string plugin_path = ResolvePlugin(cfg.controller);
+  if (!a.print_config)
+    CheckRunFiles({{"--config", config_path}, {"--model", model_path}, {"--resume", a.resume},
+                   {"controller plugin", plugin_path}},
+                  {{"--log", a.log, true}, {"--summary-json", a.summary_json}, {"--timing-json", a.timing_json},
+                   {"--snapshot", a.snapshot}});
 
   ControllerSetup setup;
   setup.muscle_names = MuscleNames();
@@ -304,15 +335,13 @@ int Run(int argc, char** argv) {
   if (!a.summary_json.empty()) {
     Metrics m = r.metrics;
     if (!r.has_metrics) m = Metrics{};
-    std::ofstream out(a.summary_json);
-    out << MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor) << "\n";
-    if (!out) throw std::runtime_error("cannot write --summary-json '" + a.summary_json + "'");
+    WriteFileAtomically(a.summary_json, MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor) + "\n",
+                        "--summary-json");
   }
   if (!a.timing_json.empty()) {
-    std::ofstream out(a.timing_json);
-    char buf[512];
+    char buf[1024];
     const double ticks = r.sim_time_s / cfg.sim.control_step_s;
-    std::snprintf(buf, sizeof buf,
+    const int n = std::snprintf(buf, sizeof buf,
                   "{\n  \"sim_time_s\": %.17g,\n  \"trial_wall_s\": %.17g,\n  \"real_time_factor\": %.17g,\n"
                   "  \"controller_wall_s\": %.17g,\n  \"controller_share\": %.17g,\n"
                   "  \"controller_us_per_tick\": %.17g,\n  \"integrator_steps\": %lld,\n"
@@ -324,8 +353,8 @@ int Run(int argc, char** argv) {
                   static_cast<long long>(r.integrator.steps), static_cast<long long>(r.integrator.attempts),
                   static_cast<long long>(r.integrator.error_test_failures),
                   static_cast<long long>(r.integrator.realizations));
-    out << buf;
-    if (!out) throw std::runtime_error("cannot write --timing-json '" + a.timing_json + "'");
+    if (n < 0 || n >= static_cast<int>(sizeof buf)) throw std::logic_error("timing JSON buffer too small");
+    WriteFileAtomically(a.timing_json, buf, "--timing-json");
   }
   if (r.status == "interrupted") return 128 + static_cast<int>(g_signal ? g_signal : SIGINT);
   if (r.status != "ok") {
@@ -342,7 +371,7 @@ int RunSimApp(int argc, char** argv) {
   try {
     return Run(argc, argv);
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "salamander-sim: config error: %s\n", e.what());
+    std::fprintf(stderr, "salamander-sim: config error: %s\n", e.Report().c_str());
   } catch (const PluginError& e) {
     std::fprintf(stderr, "salamander-sim: %s\n", e.what());
   } catch (const TelemetryError& e) {

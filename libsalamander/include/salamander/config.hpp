@@ -17,12 +17,40 @@ class ConfigError : public std::runtime_error {
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& message() const { return message_; }
+  /// The error as a user reads it: "FILE:LINE: message", or "SOURCE: message" when the source
+  /// is a command-line argument (line 0, e.g. "--set 'trial.seed=x'") or a whole file.
+  std::string Report() const;
 
  private:
   std::string file_;
   int line_;
   std::string message_;
 };
+
+/// The allowed values of a numeric config key. Every numeric key of the trial and model files
+/// is declared once, with its range, in a key table (TrialNumericKeys(), ModelNumericKeys()),
+/// and every read of the key checks it.
+struct NumberRange {
+  double min = 0;
+  double max = 0;
+  bool min_exclusive = false;  ///< (min, max]: e.g. a positive length
+  bool integer = false;        ///< a whole number, read exactly (no rounding)
+  bool Contains(double v) const { return (min_exclusive ? v > min : v >= min) && v <= max; }
+  /// "a number > 0 and <= 1e+06", "an integer from 1 to 1e+09".
+  std::string Describe() const;
+};
+
+/// A declared numeric key: its dotted path ("trial.duration_s"; list elements as
+/// "body.segments[].mass_g"), unit and range.
+struct NumericKey {
+  std::string path;
+  std::string unit;
+  NumberRange range;
+};
+
+/// The largest config file (and text) the loader accepts, in bytes (1 MiB). Our files are a
+/// few kB; the limit keeps a huge file from exhausting memory in the YAML parser.
+inline constexpr size_t kMaxConfigBytes = 1u << 20;
 
 /// A node of a loaded YAML document. Cheap to copy (shares the document).
 /// Keys are addressed by their dotted path from the document root ("body.segments").
@@ -33,10 +61,12 @@ class ConfigNode {
   ConfigNode(const ConfigNode&);
   ConfigNode& operator=(const ConfigNode&);
 
-  /// Loads a file. Rejects syntax errors, anchors/aliases, duplicate keys and non-finite
-  /// numbers. @throws ConfigError naming the file and line.
+  /// Loads a file. Rejects what is not a readable regular file (naming what it is, or the
+  /// errno text), files over kMaxConfigBytes, empty files (no keys), syntax errors,
+  /// anchors/aliases, duplicate keys and non-finite numbers. @throws ConfigError naming the
+  /// file and line.
   static ConfigNode LoadFile(const std::string& path);
-  /// Loads text; `source` names it in messages.
+  /// Loads text; `source` names it in messages. Empty text is an empty map.
   static ConfigNode LoadString(const std::string& text, const std::string& source);
 
   bool IsMap() const;
@@ -58,6 +88,11 @@ class ConfigNode {
   double AsDouble() const;    ///< finite number, else ConfigError
   double AsDouble(double min, double max) const;  ///< and inside [min, max]
   int64_t AsInt() const;
+  /// A number inside `range` (an integer range reads the text exactly, as AsInt()).
+  /// @throws ConfigError naming the key, the value found and the range expected.
+  double AsNumber(const NumberRange& range, const std::string& unit = "") const;
+  /// An unsigned 64-bit integer: decimal digits only, 0 to 18446744073709551615.
+  uint64_t AsUint64() const;
   bool AsBool() const;
   std::string AsString() const;
   std::vector<double> AsDoubles() const;  ///< a sequence of finite numbers
@@ -86,7 +121,8 @@ class ConfigNode {
   std::string Dump() const;
 
   /// Sets `dotted_key` (relative to this node) to the YAML value `value_text`, creating maps on
-  /// the way; messages for it name `source` (e.g. "--set 3"). @throws ConfigError.
+  /// the way; messages for it name `source` (e.g. "--set 'trial.seed=3'", line 0).
+  /// @throws ConfigError.
   void Set(const std::string& dotted_key, const std::string& value_text,
            const std::string& source);
 

@@ -76,6 +76,9 @@ struct ModelParams {
 /// Loads and validates a model file (every key required, units in key names).
 /// @throws ConfigError naming file, line and key.
 ModelParams LoadModel(const ConfigNode& root);
+/// Every numeric key of the model file with its unit and range (list elements as
+/// "body.segments[].mass_g"): the one declaration LoadModel checks every read against.
+const std::vector<NumericKey>& ModelNumericKeys();
 ModelParams LoadModelFile(const std::string& path);
 
 /// Joint and muscle naming (DESIGN 4-5). Joint angles: axial positive = bends left;

@@ -2,6 +2,7 @@
 /// @file salamander.hpp  Umbrella header of libsalamander.
 #include "salamander/config.hpp"
 #include "salamander/controller.hpp"
+#include "salamander/files.hpp"
 #include "salamander/metrics.hpp"
 #include "salamander/model.hpp"
 #include "salamander/plugin_loader.hpp"

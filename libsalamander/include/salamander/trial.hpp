@@ -35,8 +35,25 @@ struct TrialConfig {
   ConfigNode controller_section;   ///< controller.<plugin name>, if present
 };
 
+/// The longest trial, in simulated seconds (trial.duration_s, --duration): 1e6 s (11.6 days;
+/// 1e9 ticks at the default 1 ms control step). A trial has at least one control step.
+inline constexpr double kMaxTrialDurationS = 1e6;
+/// The longest LCM channel name (LCM_MAX_CHANNEL_NAME_LENGTH of lcm.h).
+inline constexpr size_t kMaxLcmChannelLength = 63;
+
+/// Every numeric key of a trial file with its unit and range: the one declaration the loader
+/// checks every read against (trial.seed is read as a full unsigned 64-bit integer).
+const std::vector<NumericKey>& TrialNumericKeys();
+/// The longest telemetry.channel_prefix: kMaxLcmChannelLength minus the longest channel name
+/// the telemetry appends (MUSCLE_ACTIVATION: 63 - 17 = 46).
+size_t MaxChannelPrefixLength();
+
+/// Applies "a.b=value" arguments of --set to `root` in order; messages name the argument
+/// ("--set 'trial.seed=x': ..."). @throws ConfigError.
+void ApplySetArguments(ConfigNode& root, const std::vector<std::string>& sets);
+
 /// Loads a trial file and applies `sets` ("a.b=value", in order).
-/// @throws ConfigError with file:line (or "--set N").
+/// @throws ConfigError with file:line (or "--set 'ARG'").
 TrialConfig LoadTrialConfig(const std::string& path, const std::vector<std::string>& sets = {});
 /// Same from an already loaded document (e.g. after edits by a tool).
 TrialConfig LoadTrialConfigNode(ConfigNode root, const std::vector<std::string>& sets = {});
@@ -44,9 +61,19 @@ TrialConfig LoadTrialConfigNode(ConfigNode root, const std::vector<std::string>&
 TrialConfig LoadTrialConfigString(const std::string& text, const std::string& source,
                                   const std::vector<std::string>& sets = {});
 
-/// Finds a config by path or by name ("walking", "trials/walking", "model/salamander"):
-/// as given, then SALAMANDER_CONFIG_PATH, the source tree (when running from the build
-/// tree), the install dir share/salamander/config. @throws std::runtime_error listing tried.
+/// True if `spec` of --config/--model is a path (used as written, relative to the current
+/// directory): it is absolute, starts with "./" or "../", or ends in ".yaml" or ".yml".
+/// Anything else is a name ("walking", "trials/walking", "model/salamander").
+bool IsConfigPath(const std::string& spec);
+
+/// The folders a config name is looked up in, in order: each of SALAMANDER_CONFIG_PATH
+/// (colon-separated), the source tree's config/ (only when the library runs from its build
+/// tree), <prefix>/share/salamander/config. Never the current directory.
+std::vector<std::string> ConfigSearchPath();
+
+/// Finds a config: a path (IsConfigPath) as written; a name as DIR/NAME.yaml, then
+/// DIR/trials/NAME.yaml for each DIR of ConfigSearchPath(). @throws std::runtime_error listing
+/// what was tried.
 std::string FindConfigFile(const std::string& name_or_path);
 
 /// Receives every recorded sample (at the telemetry period) and the trial's end.

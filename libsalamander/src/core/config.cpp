@@ -1,5 +1,8 @@
 #include "salamander/config.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -8,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -20,6 +24,28 @@ ConfigError::ConfigError(const std::string& file, int line, const std::string& m
       file_(file),
       line_(line),
       message_(message) {}
+
+std::string ConfigError::Report() const {
+  return line_ > 0 ? what() : file_ + ": " + message_;
+}
+
+namespace {
+
+std::string FormatRangeNumber(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string NumberRange::Describe() const {
+  const std::string lo = FormatRangeNumber(min), hi = FormatRangeNumber(max);
+  if (integer) return "an integer from " + (min_exclusive ? "above " + lo : lo) + " to " + hi;
+  if (min_exclusive && min == 0) return "a positive number up to " + hi;
+  if (min_exclusive) return "a number > " + lo + " and <= " + hi;
+  return "a number from " + lo + " to " + hi;
+}
 
 namespace {
 
@@ -161,15 +187,79 @@ ConfigNode::ConfigNode(const ConfigNode&) = default;
 ConfigNode& ConfigNode::operator=(const ConfigNode&) = default;
 ConfigNode::ConfigNode(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
+namespace {
+
+// What a path is, for a message: "a directory", "a FIFO (named pipe)", ...
+const char* KindOf(mode_t m) {
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISFIFO(m)) return "a FIFO (named pipe)";
+  if (S_ISCHR(m)) return "a character device";
+  if (S_ISBLK(m)) return "a block device";
+  if (S_ISSOCK(m)) return "a socket";
+  return "not a regular file";
+}
+
+// True if the text has no YAML content: only blanks, comments and document markers.
+bool HasNoContent(const std::string& text) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const auto b = line.find_first_not_of(" \t\r");
+    if (b == std::string::npos || line[b] == '#') continue;
+    if (line.compare(b, 3, "---") == 0 && line.find_first_not_of(" \t\r", b + 3) == std::string::npos) continue;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, 0, "cannot open config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return LoadString(ss.str(), path);
+  // Opened without blocking, so a FIFO is reported instead of waiting for a writer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw ConfigError(path, 0, std::string("cannot open config file: ") + std::strerror(errno));
+  struct stat st;
+  if (::fstat(fd, &st) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw ConfigError(path, 0, std::string("cannot read config file: ") + std::strerror(err));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw ConfigError(path, 0, std::string("is ") + KindOf(st.st_mode) + ", not a config file (expected a YAML file)");
+  }
+  if (static_cast<uint64_t>(st.st_size) > kMaxConfigBytes) {
+    ::close(fd);
+    throw ConfigError(path, 0, "config file is " + std::to_string(st.st_size) + " bytes; the limit is " +
+                                   std::to_string(kMaxConfigBytes) + " bytes (1 MiB)");
+  }
+  std::string text;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw ConfigError(path, 0, std::string("cannot read config file: ") + std::strerror(err));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<size_t>(n));
+    if (text.size() > kMaxConfigBytes) {  // the file grew while we read it
+      ::close(fd);
+      throw ConfigError(path, 0, "config file is larger than the limit of " + std::to_string(kMaxConfigBytes) +
+                                     " bytes (1 MiB)");
+    }
+  }
+  ::close(fd);
+  if (HasNoContent(text))
+    throw ConfigError(path, 0, "config file is empty (no keys); expected a YAML map of keys");
+  return LoadString(text, path);
 }
 
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(source, 0, "config text is " + std::to_string(text.size()) + " bytes; the limit is " +
+                                     std::to_string(kMaxConfigBytes) + " bytes (1 MiB)");
   try {
     {
       std::stringstream ss(text);
@@ -289,6 +379,29 @@ int64_t ConfigNode::AsInt() const {
   if (s.empty() || *end != '\0' || errno == ERANGE)
     Fail("key '" + impl_->path + "': expected an integer, found '" + s + "'");
   return v;
+}
+
+double ConfigNode::AsNumber(const NumberRange& range, const std::string& unit) const {
+  const double v = range.integer ? static_cast<double>(AsInt()) : AsDouble();
+  if (!range.Contains(v))
+    Fail("key '" + impl_->path + "': value " + Text() + " is out of range; expected " + range.Describe() +
+         (unit.empty() ? "" : " (" + unit + ")"));
+  return v;
+}
+
+uint64_t ConfigNode::AsUint64() const {
+  const std::string s = impl_->node.IsScalar() ? impl_->node.Scalar() : "";
+  const auto bad = [&](const std::string& why) {
+    Fail("key '" + impl_->path + "': " + why + ", found '" + s +
+         "'; expected an integer from 0 to 18446744073709551615");
+  };
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+    bad(s.size() > 0 && s[0] == '-' ? "negative value" : "not a non-negative integer");
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+  if (errno == ERANGE || *end != '\0') bad("value too large");
+  return static_cast<uint64_t>(v);
 }
 
 bool ConfigNode::AsBool() const {

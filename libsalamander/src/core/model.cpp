@@ -8,45 +8,105 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kG = 1e-3, kMm = 1e-3, kNmm = 1e-3, kNmmMs = 1e-6;
 
-double Positive(const ConfigNode& n, const std::string& key) {
-  ConfigNode v = n[key];
-  double x = v.AsDouble();
-  if (!(x > 0)) v.Fail("key '" + v.path() + "': expected a positive value, found " + v.Text());
-  return x;
+// Generous bounds that keep every value finite and of the right sign; the physical checks
+// (ranges of angles, knee rest inside its range) are below.
+constexpr double kBig = 1e9;
+constexpr NumberRange kPositive{0, kBig, true};
+constexpr NumberRange kNonNegative{0, kBig};
+constexpr NumberRange kAngle{-180, 180};
+
+std::vector<NumericKey> DeclareModelKeys() {
+  std::vector<NumericKey> k;
+  for (const char* key : {"mass_g", "length_mm", "height_mm", "width_mm"})
+    k.push_back({std::string("body.segments[].") + key, key[0] == 'm' ? "g" : "mm", kPositive});
+  k.push_back({"body.tail_pitch.rest_deg", "deg", {-90, 90}});
+  k.push_back({"body.tail_pitch.min_deg", "deg", {-90, 90}});
+  k.push_back({"body.tail_pitch.max_deg", "deg", {-90, 90}});
+  k.push_back({"body.tail_pitch.stiffness_Nmm_rad", "N·mm/rad", kNonNegative});
+  k.push_back({"body.tail_pitch.damping_Nmm_ms_rad", "N·mm·ms/rad", kNonNegative});
+  for (const char* pair : {"fore", "hind"})
+    for (const char* part : {"thigh", "shank"})
+      for (const char* key : {"mass_g", "length_mm", "diameter_mm"})
+        k.push_back({std::string("legs.") + pair + "." + part + "." + key, key[0] == 'm' ? "g" : "mm", kPositive});
+  k.push_back({"legs.attach_angle_below_lateral_deg", "deg", {0, 90}});
+  k.push_back({"legs.rest.thigh_elevation_deg", "deg", {-90, 90}});
+  k.push_back({"legs.rest.knee_deg", "deg", {0, 180}});
+  k.push_back({"legs.range.protraction_deg", "deg", {0, 90}});
+  for (const char* key : {"abduction_min_deg", "abduction_max_deg"})
+    k.push_back({std::string("legs.range.") + key, "deg", kAngle});
+  for (const char* key : {"knee_min_deg", "knee_max_deg"}) k.push_back({std::string("legs.range.") + key, "deg", {0, 180}});
+  k.push_back({"joint_stops.stiffness_Nmm_rad", "N·mm/rad", kPositive});
+  k.push_back({"joint_stops.damping_Nmm_ms_rad", "N·mm·ms/rad", kNonNegative});
+  for (const char* row : {"protractor_retractor", "abductor_adductor", "extensor_flexor", "trunk", "tail[]"})
+    for (const char* key : {"alpha_Nmm", "beta_Nmm", "gamma_Nmm", "delta_Nmm_ms"})
+      k.push_back({std::string("muscles.") + row + "." + key, key[0] == 'd' ? "N·mm·ms" : "N·mm", kNonNegative});
+  k.push_back({"muscles.extra_damping_Nmm_ms", "N·mm·ms/rad", kNonNegative});
+  k.push_back({"ground.stiffness_N_m1_5", "N/m^1.5", kPositive});
+  k.push_back({"ground.dissipation_s_m", "s/m", kNonNegative});
+  k.push_back({"ground.foot_friction", "", kNonNegative});
+  k.push_back({"ground.tail_friction", "", kNonNegative});
+  k.push_back({"ground.transition_velocity_m_s", "m/s", kPositive});
+  k.push_back({"ground.friction_stiffness_N_m", "N/m", kPositive});
+  k.push_back({"ground.friction_damping_N_s_m", "N·s/m", kNonNegative});
+  k.push_back({"ground.foot_down_threshold_body_weight", "body weights", {0, 10, true}});
+  k.push_back({"water.density_kg_m3", "kg/m³", kPositive});
+  k.push_back({"water.drag_across", "", kNonNegative});
+  k.push_back({"water.drag_along", "", kNonNegative});
+  return k;
 }
-double NonNegative(const ConfigNode& n, const std::string& key) {
+
+// "muscles.tail[3].beta_Nmm" -> "muscles.tail[].beta_Nmm"
+std::string Pattern(const std::string& path) {
+  std::string out;
+  for (size_t i = 0; i < path.size(); ++i) {
+    out += path[i];
+    if (path[i] == '[') {
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+    }
+  }
+  return out;
+}
+
+// A numeric key of the model, checked against its declared range.
+double Num(const ConfigNode& n, const std::string& key) {
   ConfigNode v = n[key];
-  double x = v.AsDouble();
-  if (x < 0) v.Fail("key '" + v.path() + "': expected a value >= 0, found " + v.Text());
-  return x;
+  const std::string pattern = Pattern(v.path());
+  for (const auto& k : ModelNumericKeys())
+    if (k.path == pattern) return v.AsNumber(k.range, k.unit);
+  throw std::logic_error("model key '" + pattern + "' has no declared range (ModelNumericKeys)");
 }
 
 MuscleParams Muscle(const ConfigNode& n) {
   n.CheckKeys({"alpha_Nmm", "beta_Nmm", "gamma_Nmm", "delta_Nmm_ms"});
   MuscleParams m;
-  m.alpha = NonNegative(n, "alpha_Nmm") * kNmm;
-  m.beta = NonNegative(n, "beta_Nmm") * kNmm;
-  m.gamma = NonNegative(n, "gamma_Nmm") * kNmm;
-  m.delta = NonNegative(n, "delta_Nmm_ms") * kNmmMs;
+  m.alpha = Num(n, "alpha_Nmm") * kNmm;
+  m.beta = Num(n, "beta_Nmm") * kNmm;
+  m.gamma = Num(n, "gamma_Nmm") * kNmm;
+  m.delta = Num(n, "delta_Nmm_ms") * kNmmMs;
   return m;
 }
 
 LimbPartParams Part(const ConfigNode& n) {
   n.CheckKeys({"mass_g", "length_mm", "diameter_mm"});
-  return {Positive(n, "mass_g") * kG, Positive(n, "length_mm") * kMm,
-          Positive(n, "diameter_mm") * kMm};
+  return {Num(n, "mass_g") * kG, Num(n, "length_mm") * kMm,
+          Num(n, "diameter_mm") * kMm};
 }
 
 void Range(const ConfigNode& n, const std::string& lo_key, const std::string& hi_key,
            double* lo, double* hi) {
-  *lo = n[lo_key].AsDouble();
-  *hi = n[hi_key].AsDouble();
+  *lo = Num(n, lo_key);
+  *hi = Num(n, hi_key);
   if (*lo > *hi)
     n[lo_key].Fail("range '" + n.path() + "': " + lo_key + " (" + n[lo_key].Text() +
                    ") is greater than " + hi_key + " (" + n[hi_key].Text() + ")");
 }
 
 }  // namespace
+
+const std::vector<NumericKey>& ModelNumericKeys() {
+  static const std::vector<NumericKey> kKeys = DeclareModelKeys();
+  return kKeys;
+}
 
 double ModelParams::total_mass_kg() const {
   double m = 0;
@@ -117,20 +177,20 @@ ModelParams LoadModel(const ConfigNode& root) {
     if (sp.name != names[i])
       s["name"].Fail("key '" + s.path() + ".name': expected '" + names[i] + "', found '" +
                      sp.name + "'");
-    sp.mass_kg = Positive(s, "mass_g") * kG;
-    sp.length_m = Positive(s, "length_mm") * kMm;
-    sp.height_m = Positive(s, "height_mm") * kMm;
-    sp.width_m = Positive(s, "width_mm") * kMm;
+    sp.mass_kg = Num(s, "mass_g") * kG;
+    sp.length_m = Num(s, "length_mm") * kMm;
+    sp.height_m = Num(s, "height_mm") * kMm;
+    sp.width_m = Num(s, "width_mm") * kMm;
     p.segments.push_back(sp);
   }
   ConfigNode tp = body["tail_pitch"];
   tp.CheckKeys({"rest_deg", "min_deg", "max_deg", "stiffness_Nmm_rad", "damping_Nmm_ms_rad"});
-  p.tail_pitch_rest_rad = tp["rest_deg"].AsDouble() * kDeg;
+  p.tail_pitch_rest_rad = Num(tp, "rest_deg") * kDeg;
   Range(tp, "min_deg", "max_deg", &p.tail_pitch_min_rad, &p.tail_pitch_max_rad);
   p.tail_pitch_min_rad *= kDeg;
   p.tail_pitch_max_rad *= kDeg;
-  p.tail_pitch_stiffness = NonNegative(tp, "stiffness_Nmm_rad") * kNmm;
-  p.tail_pitch_damping = NonNegative(tp, "damping_Nmm_ms_rad") * kNmmMs;
+  p.tail_pitch_stiffness = Num(tp, "stiffness_Nmm_rad") * kNmm;
+  p.tail_pitch_damping = Num(tp, "damping_Nmm_ms_rad") * kNmmMs;
 
   ConfigNode legs = root["legs"];
   legs.CheckKeys({"fore", "hind", "attach_angle_below_lateral_deg", "rest", "range"});
@@ -145,15 +205,15 @@ ModelParams LoadModel(const ConfigNode& root) {
     out->thigh = Part(l["thigh"]);
     out->shank = Part(l["shank"]);
   }
-  p.attach_angle_rad = legs["attach_angle_below_lateral_deg"].AsDouble(0, 90) * kDeg;
+  p.attach_angle_rad = Num(legs, "attach_angle_below_lateral_deg") * kDeg;
   ConfigNode rest = legs["rest"];
   rest.CheckKeys({"thigh_elevation_deg", "knee_deg"});
-  p.thigh_elevation_rad = rest["thigh_elevation_deg"].AsDouble(-90, 90) * kDeg;
-  p.knee_rest_rad = rest["knee_deg"].AsDouble(0, 180) * kDeg;
+  p.thigh_elevation_rad = Num(rest, "thigh_elevation_deg") * kDeg;
+  p.knee_rest_rad = Num(rest, "knee_deg") * kDeg;
   ConfigNode range = legs["range"];
   range.CheckKeys({"protraction_deg", "abduction_min_deg", "abduction_max_deg", "knee_min_deg",
                    "knee_max_deg"});
-  p.protraction_range_rad = range["protraction_deg"].AsDouble(0, 90) * kDeg;
+  p.protraction_range_rad = Num(range, "protraction_deg") * kDeg;
   Range(range, "abduction_min_deg", "abduction_max_deg", &p.abduction_min_rad, &p.abduction_max_rad);
   Range(range, "knee_min_deg", "knee_max_deg", &p.knee_min_rad, &p.knee_max_rad);
   p.abduction_min_rad *= kDeg;
@@ -165,8 +225,8 @@ ModelParams LoadModel(const ConfigNode& root) {
 
   ConfigNode stops = root["joint_stops"];
   stops.CheckKeys({"stiffness_Nmm_rad", "damping_Nmm_ms_rad"});
-  p.stop_stiffness = Positive(stops, "stiffness_Nmm_rad") * kNmm;
-  p.stop_damping = NonNegative(stops, "damping_Nmm_ms_rad") * kNmmMs;
+  p.stop_stiffness = Num(stops, "stiffness_Nmm_rad") * kNmm;
+  p.stop_damping = Num(stops, "damping_Nmm_ms_rad") * kNmmMs;
 
   ConfigNode mus = root["muscles"];
   mus.CheckKeys({"protractor_retractor", "abductor_adductor", "extensor_flexor", "trunk",
@@ -180,32 +240,32 @@ ModelParams LoadModel(const ConfigNode& root) {
   if (!tail.IsSequence() || tail.size() != 8)
     tail.Fail("key 'muscles.tail': expected a list of 8 rows (tail7 .. tail0)");
   for (size_t i = 0; i < 8; ++i) p.tail.push_back(Muscle(tail.at(i)));
-  p.extra_damping = NonNegative(mus, "extra_damping_Nmm_ms") * kNmmMs;
+  p.extra_damping = Num(mus, "extra_damping_Nmm_ms") * kNmmMs;
 
   ConfigNode g = root["ground"];
   g.CheckKeys({"stiffness_N_m1_5", "dissipation_s_m", "foot_friction", "tail_friction",
                "transition_velocity_m_s", "foot_down_threshold_body_weight", "friction_model",
                "friction_stiffness_N_m", "friction_damping_N_s_m"});
-  p.contact_stiffness = Positive(g, "stiffness_N_m1_5");
-  p.contact_dissipation = NonNegative(g, "dissipation_s_m");
-  p.foot_friction = NonNegative(g, "foot_friction");
-  p.tail_friction = NonNegative(g, "tail_friction");
-  p.transition_velocity = Positive(g, "transition_velocity_m_s");
+  p.contact_stiffness = Num(g, "stiffness_N_m1_5");
+  p.contact_dissipation = Num(g, "dissipation_s_m");
+  p.foot_friction = Num(g, "foot_friction");
+  p.tail_friction = Num(g, "tail_friction");
+  p.transition_velocity = Num(g, "transition_velocity_m_s");
   p.friction_model = g["friction_model"].AsString();
   if (p.friction_model != "regularised" && p.friction_model != "elastic")
     g["friction_model"].Fail("key 'ground.friction_model': '" + p.friction_model +
                              "'; expected 'regularised' or 'elastic'");
   if (p.friction_model == "elastic") {
-    p.friction_stiffness = Positive(g, "friction_stiffness_N_m");
-    p.friction_damping = NonNegative(g, "friction_damping_N_s_m");
+    p.friction_stiffness = Num(g, "friction_stiffness_N_m");
+    p.friction_damping = Num(g, "friction_damping_N_s_m");
   }
-  p.foot_down_threshold_bw = Positive(g, "foot_down_threshold_body_weight");
+  p.foot_down_threshold_bw = Num(g, "foot_down_threshold_body_weight");
 
   ConfigNode w = root["water"];
   w.CheckKeys({"density_kg_m3", "drag_across", "drag_along", "neutrally_buoyant"});
-  p.water_density = Positive(w, "density_kg_m3");
-  p.drag_across = NonNegative(w, "drag_across");
-  p.drag_along = NonNegative(w, "drag_along");
+  p.water_density = Num(w, "density_kg_m3");
+  p.drag_across = Num(w, "drag_across");
+  p.drag_along = Num(w, "drag_along");
   p.neutrally_buoyant = w["neutrally_buoyant"].AsBool();
   return p;
 }

@@ -4,6 +4,7 @@
 #include <dlfcn.h>
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -75,7 +76,18 @@ std::string ResolvePlugin(const std::string& spec) {
   const bool is_path = spec.find('/') != std::string::npos ||
                        (spec.size() > 3 && spec.compare(spec.size() - 3, 3, ".so") == 0);
   if (is_path) {
-    if (!IsFile(spec)) throw PluginError("controller plugin '" + spec + "': file not found");
+    if (!IsFile(spec)) {
+      struct stat st;
+      if (::stat(spec.c_str(), &st) != 0)
+        throw PluginError("controller plugin '" + spec + "': " +
+                          (errno == ENOENT ? std::string("file not found") : std::strerror(errno)));
+      throw PluginError("controller plugin '" + spec + "': is " +
+                        (S_ISDIR(st.st_mode)    ? "a directory"
+                         : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                         : S_ISCHR(st.st_mode)  ? "a character device"
+                                                : "not a regular file") +
+                        "; expected a shared library (.so)");
+    }
     char buf[4096];
     return realpath(spec.c_str(), buf) ? std::string(buf) : spec;
   }

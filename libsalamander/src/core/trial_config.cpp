@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
+#include "salamander/telemetry.hpp"
 #include "salamander/trial.hpp"
 
 #ifndef SALAMANDER_SOURCE_CONFIG_DIR
@@ -40,15 +42,69 @@ std::string IntegratorMethodList() {
   return out;
 }
 
-namespace {
+const std::vector<NumericKey>& TrialNumericKeys() {
+  // The one declaration of every numeric trial key and its range (docs/config.md lists them).
+  static const std::vector<NumericKey> kKeys = {
+      {"trial.duration_s", "s", {0, kMaxTrialDurationS, true}},
+      {"trial.seed", "", {0, 18446744073709551615.0, false, true}},  // read by AsUint64
+      {"trial.stimulation_end_s", "s", {0, kMaxTrialDurationS}},
+      {"trial.cycle_period_s", "s", {1e-3, 1e3}},
+      {"trial.control_step_s", "s", {1e-5, 0.1}},
+      {"simulation.accuracy", "", {1e-12, 0.5}},
+      {"simulation.max_step_s", "s", {0, 0.1}},
+      {"simulation.fixed_step_s", "s", {0, 0.1}},
+      {"simulation.min_step_s", "s", {0, 1e-3}},
+      {"simulation.max_steps_per_tick", "", {1, 1e9, false, true}},
+      {"telemetry.period_s", "s", {0, 1e3, true}},
+  };
+  return kKeys;
+}
 
+size_t MaxChannelPrefixLength() {
+  size_t longest = 0;
+  for (const char* c : {kChannelBodyState, kChannelMuscleActivation, kChannelFootContact,
+                        kChannelControllerState, kChannelTrialRecord, kChannelTrialEnd})
+    longest = std::max(longest, std::strlen(c));
+  return kMaxLcmChannelLength - longest;
+}
 
-TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector<std::string>& sets) {
-  for (size_t i = 0; i < sets.size(); ++i) {
-    const std::string source = "--set " + std::to_string(i + 1);
-    auto kv = ParseSetArgument(sets[i], source);
+void ApplySetArguments(ConfigNode& root, const std::vector<std::string>& sets) {
+  for (const std::string& arg : sets) {
+    const std::string source = "--set '" + arg + "'";
+    auto kv = ParseSetArgument(arg, source);
     root.Set(kv.first, kv.second, source);
   }
+}
+
+namespace {
+
+const NumberRange& TrialRange(const std::string& path) {
+  for (const auto& k : TrialNumericKeys())
+    if (k.path == path) return k.range;
+  throw std::logic_error("trial key '" + path + "' has no declared range (TrialNumericKeys)");
+}
+const std::string& TrialUnit(const std::string& path) {
+  for (const auto& k : TrialNumericKeys())
+    if (k.path == path) return k.unit;
+  throw std::logic_error("trial key '" + path + "' has no declared range (TrialNumericKeys)");
+}
+
+// A numeric key of `section`, checked against its declared range; an absent key takes
+// `fallback` (written into the document, so --print-config shows it).
+double Number(const ConfigNode& section, const std::string& key, double fallback) {
+  const std::string path = section.path() + "." + key;
+  const NumberRange& range = TrialRange(path);
+  if (section.Has(key)) return section[key].AsNumber(range, TrialUnit(path));
+  if (range.integer) return static_cast<double>(section.GetInt(key, static_cast<int64_t>(fallback)));
+  return section.GetDouble(key, fallback);
+}
+
+bool ChannelPrefixChar(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector<std::string>& sets) {
+  ApplySetArguments(root, sets);
   TrialConfig c;
   c.root = root;
   c.file = file;
@@ -63,16 +119,22 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   } catch (const std::invalid_argument& e) {
     trial["environment"].Fail(std::string("key 'trial.environment': ") + e.what());
   }
-  c.duration_s = trial.GetDouble("duration_s", 10.0);
-  if (!(c.duration_s > 0)) trial["duration_s"].Fail("key 'trial.duration_s': expected a positive duration");
-  const int64_t seed = trial.GetInt("seed", 1);
-  if (seed < 0) trial["seed"].Fail("key 'trial.seed': expected a non-negative integer");
-  c.sim.seed = static_cast<uint64_t>(seed);
+  c.duration_s = Number(trial, "duration_s", 10.0);
+  if (trial.Has("seed")) {
+    c.sim.seed = trial["seed"].AsUint64();
+  } else {
+    trial.GetInt("seed", 1);
+    c.sim.seed = 1;
+  }
   c.sim.perturb = trial.GetBool("perturb", true);
-  if (trial.Has("stimulation_end_s")) c.stimulation_end_s = trial["stimulation_end_s"].AsDouble(0, 1e6);
-  if (trial.Has("cycle_period_s")) c.cycle_period_s = trial["cycle_period_s"].AsDouble(1e-3, 1e3);
-  c.sim.control_step_s = trial.Has("control_step_s") ? trial["control_step_s"].AsDouble(1e-5, 0.1)
-                                                     : trial.GetDouble("control_step_s", 1e-3);
+  if (trial.Has("stimulation_end_s")) c.stimulation_end_s = Number(trial, "stimulation_end_s", 0);
+  if (trial.Has("cycle_period_s")) c.cycle_period_s = Number(trial, "cycle_period_s", 0);
+  c.sim.control_step_s = Number(trial, "control_step_s", 1e-3);
+  // A trial has at least one control tick (RunTrial rounds duration / control step).
+  if (std::llround(c.duration_s / c.sim.control_step_s) < 1)
+    trial["duration_s"].Fail("key 'trial.duration_s': " + trial["duration_s"].Text() +
+                             " s is shorter than half a control step (" + trial["control_step_s"].Text() +
+                             " s); expected at least one control step");
 
   if (!root.Has("simulation")) root.Set("simulation", "{}", file);
   ConfigNode sim = root["simulation"];
@@ -84,30 +146,43 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
       sim["integrator"].Fail("key 'simulation.integrator': unknown integrator '" + c.sim.integrator.method +
                              "'; known: " + IntegratorMethodList());
   }
-  c.sim.integrator.accuracy = sim.Has("accuracy") ? sim["accuracy"].AsDouble(1e-12, 0.5)
-                                                  : sim.GetDouble("accuracy", c.sim.integrator.accuracy);
-  c.sim.integrator.max_step_s = sim.GetDouble("max_step_s", 0.0);
-  c.sim.integrator.fixed_step_s = sim.GetDouble("fixed_step_s", 0.0);
+  c.sim.integrator.accuracy = Number(sim, "accuracy", c.sim.integrator.accuracy);
+  c.sim.integrator.max_step_s = Number(sim, "max_step_s", 0.0);
+  c.sim.integrator.fixed_step_s = Number(sim, "fixed_step_s", 0.0);
   if (c.sim.integrator.fixed_step_s > 0) {
     const double n = c.sim.control_step_s / c.sim.integrator.fixed_step_s;
     if (n < 1 - 1e-9 || std::abs(n - std::round(n)) > 1e-9)
       sim["fixed_step_s"].Fail("key 'simulation.fixed_step_s': " + sim["fixed_step_s"].Text() +
                                " s does not divide the control step");
   }
-  c.sim.integrator.min_step_s = sim.GetDouble("min_step_s", c.sim.integrator.min_step_s);
+  c.sim.integrator.min_step_s = Number(sim, "min_step_s", c.sim.integrator.min_step_s);
   c.sim.integrator.max_steps_per_tick =
-      static_cast<int>(sim.GetInt("max_steps_per_tick", c.sim.integrator.max_steps_per_tick));
+      static_cast<int>(Number(sim, "max_steps_per_tick", c.sim.integrator.max_steps_per_tick));
 
   if (!root.Has("telemetry")) root.Set("telemetry", "{}", file);
   ConfigNode tel = root["telemetry"];
   tel.CheckKeys({"period_s", "channel_prefix"});
-  c.telemetry_period_s = tel.GetDouble("period_s", c.telemetry_period_s);
+  c.telemetry_period_s = Number(tel, "period_s", c.telemetry_period_s);
   const double ratio = c.telemetry_period_s / c.sim.control_step_s;
   if (!(ratio >= 1) || std::abs(ratio - std::round(ratio)) > 1e-9)
     tel["period_s"].Fail("key 'telemetry.period_s': " + tel["period_s"].Text() +
                          " s is not a whole number of control steps (" +
                          std::to_string(c.sim.control_step_s) + " s)");
   c.channel_prefix = tel.GetString("channel_prefix", c.channel_prefix);
+  {
+    const size_t max_len = MaxChannelPrefixLength();
+    std::string shown = c.channel_prefix.size() > 80 ? c.channel_prefix.substr(0, 80) + "..." : c.channel_prefix;
+    if (c.channel_prefix.size() > max_len)
+      tel["channel_prefix"].Fail("key 'telemetry.channel_prefix': '" + shown + "' is " +
+                                 std::to_string(c.channel_prefix.size()) + " characters; expected at most " +
+                                 std::to_string(max_len) + " (LCM channel names have at most " +
+                                 std::to_string(kMaxLcmChannelLength) + " characters, and the longest suffix is " +
+                                 std::to_string(kMaxLcmChannelLength - max_len) + ")");
+    for (char ch : c.channel_prefix)
+      if (!ChannelPrefixChar(ch))
+        tel["channel_prefix"].Fail("key 'telemetry.channel_prefix': '" + shown +
+                                   "' has a character other than A-Z a-z 0-9 _");
+  }
 
   if (!root.Has("controller")) root.Set("controller", "{plugin: tonic}", file);
   ConfigNode ctl = root["controller"];
@@ -146,17 +221,17 @@ TrialConfig LoadTrialConfigString(const std::string& text, const std::string& so
   return FromRoot(ConfigNode::LoadString(text, source), source, sets);
 }
 
-std::string FindConfigFile(const std::string& spec) {
-  std::vector<std::string> tried;
-  auto candidates = [&](const std::string& dir) {
-    std::vector<std::string> c;
-    const std::string base = dir.empty() ? spec : dir + "/" + spec;
-    c.push_back(base);
-    c.push_back(base + ".yaml");
-    if (!dir.empty()) c.push_back(dir + "/trials/" + spec + ".yaml");
-    return c;
+bool IsConfigPath(const std::string& spec) {
+  auto ends_with = [&](const char* suffix) {
+    const size_t n = std::strlen(suffix);
+    return spec.size() > n && spec.compare(spec.size() - n, n, suffix) == 0;
   };
-  std::vector<std::string> dirs = {""};
+  return spec.rfind("/", 0) == 0 || spec.rfind("./", 0) == 0 || spec.rfind("../", 0) == 0 ||
+         ends_with(".yaml") || ends_with(".yml");
+}
+
+std::vector<std::string> ConfigSearchPath() {
+  std::vector<std::string> dirs;
   if (const char* env = std::getenv("SALAMANDER_CONFIG_PATH")) {
     std::stringstream ss(env);
     for (std::string d; std::getline(ss, d, ':');)
@@ -167,14 +242,28 @@ std::string FindConfigFile(const std::string& spec) {
   // The source tree's config counts only for a library running from its build tree.
   if (!lib.empty() && Dirname(lib) == SALAMANDER_BUILD_LIB_DIR) dirs.push_back(src);
   if (!lib.empty()) dirs.push_back(Dirname(Dirname(lib)) + "/" + SALAMANDER_INSTALL_CONFIG_SUBDIR);
-  for (const auto& d : dirs)
-    for (const auto& c : candidates(d)) {
+  return dirs;
+}
+
+std::string FindConfigFile(const std::string& spec) {
+  if (spec.empty()) throw std::runtime_error("empty config name");
+  if (IsConfigPath(spec)) {
+    // Used as written; LoadFile reports what is wrong with it (missing, a directory, ...).
+    return spec;
+  }
+  // A name is never looked up in the current directory: a file there must not replace the
+  // project's config (a config can name a plugin to load).
+  std::vector<std::string> tried;
+  for (const auto& d : ConfigSearchPath())
+    for (const std::string& c : {d + "/" + spec + ".yaml", d + "/trials/" + spec + ".yaml"}) {
       if (IsFile(c)) return c;
       tried.push_back(c);
     }
   std::string t;
   for (const auto& x : tried) t += "\n  " + x;
-  throw std::runtime_error("config '" + spec + "' not found; tried:" + t);
+  throw std::runtime_error("config '" + spec + "' not found; tried:" + t +
+                           "\n(a name is looked up only in these folders; write a file in the current "
+                           "directory as ./" + spec + ".yaml)");
 }
 
 }  // namespace salamander

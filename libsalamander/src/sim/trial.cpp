@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "salamander/files.hpp"
 #include "salamander/plugin_loader.hpp"
 
 namespace salamander {
@@ -164,10 +165,25 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
   const double duration = options.duration_override_s > 0 ? options.duration_override_s : config.duration_s;
   const int64_t n_ticks = static_cast<int64_t>(std::llround(duration / dt));
   const int64_t period = static_cast<int64_t>(std::llround(config.telemetry_period_s / dt));
+  if (!(duration <= kMaxTrialDurationS) || n_ticks < 1) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "trial duration %g s: expected at least one control step (%g s) and at most %g s",
+                  duration, dt, kMaxTrialDurationS);
+    throw std::invalid_argument(buf);
+  }
+  if (options.snapshot_at_s >= 0 && !(options.snapshot_at_s <= duration)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "snapshot time %g s is past the trial's end (%g s)", options.snapshot_at_s,
+                  duration);
+    throw std::invalid_argument(buf);
+  }
   const int64_t snapshot_tick =
       options.snapshot_at_s >= 0 ? static_cast<int64_t>(std::llround(options.snapshot_at_s / dt)) : -1;
   if (snapshot_tick >= 0 && options.snapshot_path.empty())
     throw std::invalid_argument("a snapshot time needs a snapshot file");
+  if (snapshot_tick == 0)
+    throw std::invalid_argument("snapshot time " + std::to_string(options.snapshot_at_s) +
+                                " s is before the end of the first control step");
 
   std::vector<std::pair<std::string, double>> tel;
   // An observer that fails (a full disk, a vanished network) ends the trial with status
@@ -201,6 +217,9 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
     controller.RestoreState(std::vector<uint8_t>(cs.begin(), cs.end()));
     r.samples = UnpackSamples(GetBlock(in, options.resume_path));
     tel = controller.Telemetry();
+    if (snapshot_tick >= 0 && snapshot_tick <= sim.tick())
+      throw std::invalid_argument("snapshot time " + std::to_string(options.snapshot_at_s) +
+                                  " s is not after the resumed time " + std::to_string(sim.time_s()) + " s");
   } else {
     record();
   }
@@ -250,15 +269,14 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
     }
     if (sim.tick() % period == 0) record();
     if (sim.tick() == snapshot_tick) {
-      std::ofstream out(options.snapshot_path, std::ios::binary | std::ios::trunc);
-      if (!out) throw std::runtime_error("cannot write snapshot '" + options.snapshot_path + "'");
+      std::ostringstream out(std::ios::binary);
       out.write(kSnapshotMagic, static_cast<std::streamsize>(std::strlen(kSnapshotMagic)));
       PutBlock(out, HashText(config.root.Dump()));
       PutBlock(out, sim.SaveState());
       auto cs = controller.SaveState();
       PutBlock(out, std::string(cs.begin(), cs.end()));
       PutBlock(out, PackSamples(r.samples));
-      if (!out) throw std::runtime_error("cannot write snapshot '" + options.snapshot_path + "'");
+      WriteFileAtomically(options.snapshot_path, out.str(), "snapshot");
     }
     if (options.progress && sim.tick() % progress_every == 0) options.progress(sim.time_s(), duration);
     if (options.realtime_factor > 0) {
