@@ -210,6 +210,12 @@ TEST(SimFiles, AnOutputThatIsAnotherOutputOrAnInputExits1BeforeTheTrial) {
   EXPECT_EQ(ReadText(plugin), plugin_bytes);
   EXPECT_EQ(ReadText(snap), snap_bytes);
   EXPECT_FALSE(Exists(out));
+  // A file:// LCM URL that writes is an output too.
+  ExpectExit1({{base + "--lcm-url " + Quote("file://" + config + "?mode=w"),
+                "output --lcm-url '" + config + "' is the input --config"},
+               {base + "--log " + Quote(out) + " --lcm-url " + Quote("file://" + out + "?mode=w"),
+                "--log '" + out + "' and --lcm-url '" + out + "' are the same file"}});
+  EXPECT_EQ(ReadText(config), config_text);
   // Character devices are exempt: /dev/null may take every output at once.
   const RunResult r = Sim(base + "--log /dev/null --summary-json /dev/null --timing-json /dev/null");
   EXPECT_EQ(r.rc, 0) << r.out;
@@ -229,6 +235,13 @@ TEST(SimFiles, UnwritableOutputsExit1BeforeTheTrialNamingOptionAndPath) {
       {"--config standing --duration 0.02 --quiet --log " + Quote(dir + "/nope/x.lcmlog"), "--log '" + dir + "/nope/x.lcmlog': directory '" + dir + "/nope' does not exist"},
   });
   EXPECT_FALSE(Exists(log)) << "the log was opened before the outputs were checked";
+  if (::geteuid() != 0) {  // root writes into a mode-555 directory, so this case is for users
+    const std::string ro = WorkDir("read_only");
+    ::chmod(ro.c_str(), 0555);
+    ExpectExit1({{base + "--summary-json " + Quote(ro + "/s.json"),
+                  "--summary-json '" + ro + "/s.json': directory '" + ro + "' is not writable: " + std::strerror(EACCES)}});
+    ::chmod(ro.c_str(), 0755);
+  }
 }
 
 TEST(SimFiles, WriteErrorsOfEveryOutputExit1) {
@@ -273,8 +286,14 @@ TEST(SimFiles, SnapshotAtPastTheEndExits1NamingBothValues) {
       {"--config standing --duration 0.5 --quiet --snapshot-at 0 --snapshot " + Quote(snap),
        "--snapshot-at 0 s is before the end of the first control step (0.001 s)"},
       {"--config standing --duration 0.5 --quiet --snapshot-at -1 --snapshot " + Quote(snap), "--snapshot-at: expected a time >= 0 s"},
+      {"--config standing --duration 0.5 --quiet --snapshot-at 1e300 --snapshot " + Quote(snap),
+       "--snapshot-at 1e+300 s is past the trial's end (trial.duration_s 0.5 s)"},
   });
   EXPECT_FALSE(Exists(snap));
+  // At the trial's last tick (0.0204 s rounds to tick 20 of 20) the snapshot is written.
+  const RunResult r = Sim("--config standing --duration 0.02 --quiet --snapshot-at 0.0204 --snapshot " + Quote(snap));
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_TRUE(Exists(snap));
 }
 
 // --- config lookup ------------------------------------------------------------------------------

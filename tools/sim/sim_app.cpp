@@ -72,11 +72,12 @@ of SALAMANDER_CONFIG_PATH (colon-separated), the source tree's config/ (only whe
 the build tree), <prefix>/share/salamander/config. Never in the current directory: write a
 file there as ./NAME.yaml.
 
-Files: outputs (--log, --summary-json, --timing-json, --snapshot) are checked before the trial
-runs: their directories must exist and be writable, no two may be the same file, and none may
-be an input (--config, --model, --resume, the plugin); /dev/null and other character devices
-are exempt. JSON and snapshot files are written to a temporary file and renamed; the log is
-written in place. A write error of any output is an error (exit 1).
+Files: outputs (--log, a file:// --lcm-url with mode=w or a, --summary-json, --timing-json,
+--snapshot) are checked before the trial runs: their directories must exist and be writable,
+no two may be the same file, and none may be an input (--config, --model, --resume, the
+plugin); /dev/null and other character devices are exempt. JSON and snapshot files are
+written to a temporary file and renamed; the log is written in place. A write error of any
+output is an error (exit 1).
 
 Snapshots: --resume restores what --snapshot saved (time, q, u, held activations, heading,
 muscle work, the integrator's predicted next step, the controller's state, the samples so far).
@@ -101,6 +102,17 @@ struct Args {
 
 [[noreturn]] void Usage(const std::string& msg) {
   throw std::invalid_argument(msg + " (see salamander-sim --help)");
+}
+
+// The log an LCM file:// URL writes ("file:///x.lcmlog?mode=w" or mode=a), else "".
+std::string LcmUrlLogPath(const std::string& url) {
+  if (url.rfind("file://", 0) != 0) return "";
+  const auto q = url.find('?');
+  const std::string path = url.substr(7, q == std::string::npos ? std::string::npos : q - 7);
+  const std::string query = q == std::string::npos ? "" : url.substr(q + 1);
+  const bool writes = ("&" + query + "&").find("&mode=w") != std::string::npos ||
+                      ("&" + query + "&").find("&mode=a") != std::string::npos;
+  return writes ? path : "";
 }
 
 std::string FormatG(double v) {
@@ -238,14 +250,16 @@ int Run(int argc, char** argv) {
   TrialConfig cfg = LoadTrialConfigNode(root);
   if (a.snapshot_at >= 0) {
     const double dt = cfg.sim.control_step_s;
-    const long long tick = std::llround(a.snapshot_at / dt), end = std::llround(cfg.duration_s / dt);
+    // (Compared in seconds first, so that a huge T never reaches llround.)
+    const bool past = !(a.snapshot_at <= cfg.duration_s + dt) ||
+                      std::llround(a.snapshot_at / dt) > std::llround(cfg.duration_s / dt);
     char buf[256];
-    if (tick > end) {
+    if (past) {
       std::snprintf(buf, sizeof buf, "--snapshot-at %s s is past the trial's end (trial.duration_s %s s)",
                     FormatG(a.snapshot_at).c_str(), FormatG(cfg.duration_s).c_str());
       Usage(buf);
     }
-    if (tick < 1) {
+    if (std::llround(a.snapshot_at / dt) < 1) {
       std::snprintf(buf, sizeof buf, "--snapshot-at %s s is before the end of the first control step (%s s)",
                     FormatG(a.snapshot_at).c_str(), FormatG(dt).c_str());
       Usage(buf);
@@ -257,8 +271,8 @@ int Run(int argc, char** argv) {
   if (!a.print_config)
     CheckRunFiles({{"--config", config_path}, {"--model", model_path}, {"--resume", a.resume},
                    {"controller plugin", plugin_path}},
-                  {{"--log", a.log, true}, {"--summary-json", a.summary_json}, {"--timing-json", a.timing_json},
-                   {"--snapshot", a.snapshot}});
+                  {{"--log", a.log, true}, {"--lcm-url", LcmUrlLogPath(a.lcm_url), true},
+                   {"--summary-json", a.summary_json}, {"--timing-json", a.timing_json}, {"--snapshot", a.snapshot}});
 
   ControllerSetup setup;
   setup.muscle_names = MuscleNames();

@@ -61,24 +61,32 @@ void CheckWritable(const RunFile& f) {
   if (exists && S_ISDIR(st.st_mode))
     throw std::invalid_argument(Quoted(f) + ": is a directory; expected a file to write");
   if (exists && !S_ISREG(st.st_mode)) {  // a device or FIFO: written in place
-    if (::access(f.path.c_str(), W_OK) != 0)
-      throw std::invalid_argument(Quoted(f) + ": cannot be written: " + std::strerror(errno));
+    if (::access(f.path.c_str(), W_OK) != 0) {
+      const int err = errno;
+      throw std::invalid_argument(Quoted(f) + ": cannot be written: " + std::strerror(err));
+    }
     return;
   }
   if (exists && f.in_place) {
-    if (::access(f.path.c_str(), W_OK) != 0)
-      throw std::invalid_argument(Quoted(f) + ": cannot be written: " + std::strerror(errno));
+    if (::access(f.path.c_str(), W_OK) != 0) {
+      const int err = errno;
+      throw std::invalid_argument(Quoted(f) + ": cannot be written: " + std::strerror(err));
+    }
     return;
   }
   const std::string dir = DirOf(f.path);
   struct stat ds;
-  if (::stat(dir.c_str(), &ds) != 0)
+  if (::stat(dir.c_str(), &ds) != 0) {
+    const int err = errno;
     throw std::invalid_argument(Quoted(f) + ": directory '" + dir + "' " +
-                                (errno == ENOENT ? std::string("does not exist") : std::strerror(errno)));
+                                (err == ENOENT ? std::string("does not exist") : std::strerror(err)));
+  }
   if (!S_ISDIR(ds.st_mode))
     throw std::invalid_argument(Quoted(f) + ": '" + dir + "' is not a directory");
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw std::invalid_argument(Quoted(f) + ": directory '" + dir + "' is not writable: " + std::strerror(errno));
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    const int err = errno;
+    throw std::invalid_argument(Quoted(f) + ": directory '" + dir + "' is not writable: " + std::strerror(err));
+  }
 }
 
 [[noreturn]] void WriteError(const std::string& what, const std::string& path, int err) {

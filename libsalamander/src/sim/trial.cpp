@@ -171,7 +171,7 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
                   duration, dt, kMaxTrialDurationS);
     throw std::invalid_argument(buf);
   }
-  if (options.snapshot_at_s >= 0 && !(options.snapshot_at_s <= duration)) {
+  if (options.snapshot_at_s >= 0 && !(options.snapshot_at_s <= duration + dt)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "snapshot time %g s is past the trial's end (%g s)", options.snapshot_at_s,
                   duration);
@@ -179,6 +179,12 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
   }
   const int64_t snapshot_tick =
       options.snapshot_at_s >= 0 ? static_cast<int64_t>(std::llround(options.snapshot_at_s / dt)) : -1;
+  if (snapshot_tick > n_ticks) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "snapshot time %g s is past the trial's end (%g s)", options.snapshot_at_s,
+                  duration);
+    throw std::invalid_argument(buf);
+  }
   if (snapshot_tick >= 0 && options.snapshot_path.empty())
     throw std::invalid_argument("a snapshot time needs a snapshot file");
   if (snapshot_tick == 0)
