@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "salamander/model.hpp"
@@ -148,14 +149,21 @@ TEST(ImplicitSimulation, BadSubStepsAndOtherIntegratorsKeysAreErrors) {
 }
 
 TEST(ImplicitSimulation, UnsolvableStepExitsTwoWithADiagnosis) {
-  // An absurd ground stiffness: the Newton solve cannot converge; the retries in halves run
-  // out and the trial stops with status diverged, exit 2, naming the time and the contact.
+  // An absurd stiffness for the feet: the model's largest ground stiffness (1e9 N/m^1.5) on
+  // 1 ng shanks, with a friction transition velocity of 1 nm/s. The Newton solve cannot
+  // converge; the retries in halves run out and the trial stops with status diverged, exit 2,
+  // naming the time and the contact.
   std::ifstream in(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string key = "stiffness_N_m1_5: 1.0e5";
-  const size_t at = text.find(key);
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, key.size(), "stiffness_N_m1_5: 1.0e40");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"stiffness_N_m1_5: 1.0e5", "stiffness_N_m1_5: 1.0e9"},
+           {"shank: {mass_g: 0.60", "shank: {mass_g: 1e-9"},
+           {"shank: {mass_g: 0.45", "shank: {mass_g: 1e-9"},
+           {"transition_velocity_m_s: 0.01", "transition_velocity_m_s: 1e-9"}}) {
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
   const std::string model = WorkFile("absurd_contact_model.yaml");
   std::ofstream(model) << text;
   const std::string walking = Quote(std::string(SALAMANDER_SOURCE_DIR) + "/config/trials/walking.yaml");
