@@ -12,7 +12,9 @@
 namespace salamander::fuzz {
 
 inline void CheckError(const ConfigError& e) {
-  static const std::regex kLocation("^[^\\n]+:[0-9]+: .+", std::regex::extended);
+  // ECMAScript, where [^\n] means "not a newline" (in POSIX extended syntax the backslash is
+  // literal inside brackets, so "--set 'trial.duration_s=x':0: ..." failed on its 'n').
+  static const std::regex kLocation("^[^\\n]+:[0-9]+: .+");
   const std::string what = e.what();
   if (!std::regex_search(what, kLocation)) {
     std::fprintf(stderr, "config error without FILE:LINE: prefix: %s\n", what.c_str());

@@ -19,14 +19,34 @@
 
 namespace salamander {
 
+namespace {
+// Control bytes (a NUL in a --set argument, an escape sequence in a file) as \xNN, so the
+// message reaches the terminal whole and harmless (what() is a C string).
+std::string Printable(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c < 0x20 && c != '\n' && c != '\t') {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else if (c == 0x7f) {
+      out += "\\x7f";
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+}  // namespace
+
 ConfigError::ConfigError(const std::string& file, int line, const std::string& message)
-    : std::runtime_error(file + ":" + std::to_string(line) + ": " + message),
+    : std::runtime_error(Printable(file + ":" + std::to_string(line) + ": " + message)),
       file_(file),
       line_(line),
       message_(message) {}
 
 std::string ConfigError::Report() const {
-  return line_ > 0 ? what() : file_ + ": " + message_;
+  return line_ > 0 ? what() : Printable(file_ + ": " + message_);
 }
 
 namespace {
