@@ -249,15 +249,16 @@ std::string Simulation::Describe() const {
   const Impl& m = *impl_;
   const IntegratorSettings& is = m.settings.integrator;
   std::ostringstream o;
-  if (m.implicit)
+  if (m.implicit) {
     o << "integrator: implicit_euler, " << m.Substeps() << " sub-steps of "
       << m.settings.control_step_s / m.Substeps() << " s per control step " << m.settings.control_step_s
       << " s (contact, friction and joint forces implicit)\n";
-  else
-  o << "integrator: " << is.method << ", accuracy " << is.accuracy
-    << (is.fixed_step_s > 0 ? ", fixed step " : ", max step ")
-    << (is.fixed_step_s > 0 ? is.fixed_step_s : is.max_step_s > 0 ? is.max_step_s : m.settings.control_step_s)
-    << " s; control step " << m.settings.control_step_s << " s\n";
+  } else {
+    o << "integrator: " << is.method << ", accuracy " << is.accuracy
+      << (is.fixed_step_s > 0 ? ", fixed step " : ", max step ")
+      << (is.fixed_step_s > 0 ? is.fixed_step_s : is.max_step_s > 0 ? is.max_step_s : m.settings.control_step_s)
+      << " s; control step " << m.settings.control_step_s << " s\n";
+  }
   o << "environment: " << EnvironmentName(m.settings.environment) << "\n";
   const bool elastic = m.model.friction_model == "elastic";
   if (m.on_ground())
