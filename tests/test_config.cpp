@@ -1,6 +1,7 @@
 // Unit tests of the config layer (salamander/config.hpp): ConfigNode loading, lookup, typed
 // access with "FILE:LINE: message" diagnostics, defaults written back, --set overrides,
 // ParseSetArgument and HashText. No Simbody.
+#include "config_catch.hpp"
 #include "salamander/config.hpp"
 
 #include <gtest/gtest.h>
@@ -17,19 +18,8 @@ using salamander::ConfigNode;
 using salamander::HashText;
 using salamander::ParseSetArgument;
 
-// Runs f, which must throw ConfigError; returns it (a default error if it did not throw).
-ConfigError Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected ConfigError, got another exception: " << e.what();
-    return ConfigError("<other>", -1, e.what());
-  }
-  ADD_FAILURE() << "expected ConfigError, nothing was thrown";
-  return ConfigError("<none>", -1, "");
-}
+// Runs f, which must throw ConfigError; returns it.
+ConfigError Catch(const std::function<void()>& f) { return salamander::testing_util::CatchConfigError(f); }
 
 bool Contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "config_catch.hpp"
 #include "salamander/config.hpp"
 #include "salamander/model.hpp"
 #include "salamander/trial.hpp"
@@ -28,18 +29,8 @@ namespace {
 
 using namespace salamander;
 
-ConfigError Catch(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected ConfigError, got another exception: " << e.what();
-    return ConfigError("<other>", -1, e.what());
-  }
-  ADD_FAILURE() << "expected ConfigError, nothing was thrown";
-  return ConfigError("<none>", -1, "");
-}
+// Runs f, which must throw ConfigError; returns it.
+ConfigError Catch(const std::function<void()>& f) { return salamander::testing_util::CatchConfigError(f); }
 
 bool Contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
