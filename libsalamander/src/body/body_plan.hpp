@@ -27,6 +27,9 @@ inline constexpr size_t kNumSegments = kNumAxialSegments + kNumLegSegments;
 inline constexpr size_t kFirstLegSegment = kNumAxialSegments;
 inline constexpr size_t kNumMuscles = 52;  ///< 14 axial pairs + 4 limbs x 3 pairs
 inline constexpr size_t kNumJoints = 27;   ///< 14 axial yaw joints, tail pitch, 4 limbs x 3
+/// Gravity of the world (DESIGN 3), m/s^2: the force element, weight-relative thresholds and
+/// the runaway-energy limit all use this one value.
+inline constexpr double kGravity = 9.81;
 
 /// The free root of the multibody tree.
 inline constexpr Segment kRoot = kTrunk2;

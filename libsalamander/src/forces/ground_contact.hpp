@@ -24,7 +24,6 @@ class GroundContact : public ForceTerm {
   void Apply(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
              SimTK::Vector& mobility_forces) const override;
 
-  bool elastic() const { return elastic_; }
 
  private:
   const body::BodyTree& body_;

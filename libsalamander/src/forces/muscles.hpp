@@ -17,13 +17,9 @@ class JointTorques : public ForceTerm, public step::JointForceModel {
   /// Net muscle-pair (or passive spring) torque in the joint's angle sense (N m), with
   /// activations E: tau = alpha (E_a - E_b) - (beta (E_a + E_b) + gamma) dphi - delta dphi'.
   double MuscleTorque(const SimTK::State& s, const SimTK::Vector& E, const body::Joint& j) const {
-    return MuscleTorqueAt(E, j, body_.Angle(s, j), body_.Rate(s, j));
+    return PairTorque(&E[0], j, body_.Angle(s, j), body_.Rate(s, j));
   }
-  /// The same at angle a and rate w (rad, rad/s).
-  double MuscleTorqueAt(const SimTK::Vector& E, const body::Joint& j, double a, double w) const {
-    return PairTorque(&E[0], j, a, w);
-  }
-  /// The same with activations as a plain array (MuscleNames() order).
+  /// The same at angle a and rate w (rad, rad/s), activations as a plain array (MuscleNames() order).
   double PairTorque(const double* E, const body::Joint& j, double a, double w) const {
     const double d = a - j.rest;
     if (j.passive_spring) return -j.mp.gamma * d - j.mp.delta * w;

@@ -8,10 +8,6 @@ namespace salamander::sim {
 
 using namespace SimTK;
 
-namespace {
-constexpr double kGravity = 9.81;
-}
-
 void CheckHealth(const body::BodyTree& body, const MultibodySystem& system,
                  const SimbodyMatterSubsystem& matter, const State& s,
                  const std::vector<std::string>& segment_names, const HealthLimits& limits) {
@@ -33,7 +29,7 @@ void CheckHealth(const body::BodyTree& body, const MultibodySystem& system,
   }
   system.realize(s, Stage::Velocity);
   const double ke = matter.calcKineticEnergy(s);
-  const double limit = 100 * limits.total_mass_kg * kGravity * body.Length();
+  const double limit = 100 * limits.total_mass_kg * body::kGravity * body.Length();
   if (!(ke <= limit)) {
     // Name the fastest segment: where the energy went.
     size_t fastest = 0;

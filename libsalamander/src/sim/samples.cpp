@@ -10,9 +10,6 @@ namespace salamander {
 
 using namespace SimTK;
 
-namespace {
-constexpr double kGravity = 9.81;
-}  // namespace
 
 void Simulation::FillSample(Sample* out) const {
   const Impl& m = *impl_;
@@ -102,7 +99,7 @@ double Simulation::snout_vent_length_m() const {
 int Simulation::num_dofs() const { return impl_->S().getNU(); }
 size_t Simulation::num_muscles() const { return impl_->activations.size(); }
 double Simulation::foot_down_threshold_N() const {
-  return impl_->model.foot_down_threshold_bw * impl_->total_mass * kGravity;
+  return impl_->model.foot_down_threshold_bw * impl_->total_mass * body::kGravity;
 }
 
 double Simulation::JointAngle(const std::string& joint) const {

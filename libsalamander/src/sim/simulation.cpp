@@ -17,7 +17,6 @@ namespace salamander {
 using namespace SimTK;
 
 namespace {
-constexpr double kGravity = 9.81;
 constexpr const char* kImplicitEuler = "implicit_euler";
 }  // namespace
 
@@ -26,7 +25,7 @@ void Simulation::Impl::Build() {
   for (size_t i = 0; i < joint_names.size(); ++i) joint_index[joint_names[i]] = i;
   for (size_t i = 0; i < segment_names.size(); ++i) segment_index[segment_names[i]] = i;
 
-  gravity = Force::Gravity(forces, matter, -ZAxis, kGravity);
+  gravity = Force::Gravity(forces, matter, -ZAxis, body::kGravity);
   body = std::make_unique<body::BodyTree>(model, matter);
 
   // The force terms of this environment, in summation order. Under the implicit stepper the
@@ -226,7 +225,7 @@ void Simulation::SetJointRate(const std::string& joint, double rate) {
 }
 void Simulation::SetGravityEnabled(bool on) {
   State& s = impl_->MutS(Stage::Instance);
-  impl_->gravity.setMagnitude(s, on ? kGravity : 0.0);
+  impl_->gravity.setMagnitude(s, on ? body::kGravity : 0.0);
 }
 void Simulation::SetExternalForce(const std::string& segment, const std::array<double, 3>& f) {
   const size_t i = Lookup(impl_->segment_index, segment, "segment");

@@ -67,7 +67,8 @@ ImplicitStepper::ImplicitStepper(const MultibodySystem& system, std::vector<Sphe
       law_(law),
       joints_(joints),
       settings_(settings),
-      force_(contacts_.size(), Vec3(0)) {}
+      force_(contacts_.size(), Vec3(0)),
+      own_kinematics_(TreeKinematics::Supports(matter_)) {}
 
 void ImplicitStepper::Advance(State& s, double dt, int substeps) {
   const double h = dt / substeps;
@@ -145,7 +146,7 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
   system_.realize(s, Stage::Dynamics);
   ++stats_.realizations;
   const int n = s.getNU();
-  if (!kin_ && TreeKinematics::Supports(matter_)) kin_ = std::make_unique<TreeKinematics>(matter_, s);
+  if (!kin_ && own_kinematics_) kin_ = std::make_unique<TreeKinematics>(matter_, s);
   // Explicit generalized forces minus the bias forces: -(C - f_applied).
   matter_.calcResidualForceIgnoringConstraints(s, system_.getMobilityForces(s, Stage::Dynamics),
                                                system_.getRigidBodyForces(s, Stage::Dynamics), Vector(),

@@ -88,9 +88,7 @@ class ImplicitStepper {
   /// the contact point it acted at; zero for contacts off the ground.
   const std::vector<SimTK::Vec3>& applied_contact_forces() const { return force_; }
   std::vector<SimTK::Vec3>& upd_applied_contact_forces() { return force_; }
-  const std::vector<SphereContact>& contacts() const { return contacts_; }
   const ImplicitStats& stats() const { return stats_; }
-  ImplicitStats& upd_stats() { return stats_; }
 
  private:
   bool SubStep(SimTK::State& s, double h, std::string* why);
@@ -111,7 +109,8 @@ class ImplicitStepper {
     SimTK::Vec3 F;                                     // force at the last evaluation, N
     double G[3][3] = {};                               // dF/dv there (SimTK::Mat33 trips gcc's -Warray-bounds)
   };
-  std::unique_ptr<TreeKinematics> kin_;  // null: Simbody's calcM and station Jacobians
+  bool own_kinematics_;                  // the tree is Pin/Universal/Free only (TreeKinematics)
+  std::unique_ptr<TreeKinematics> kin_;  // made at the first sub-step; null: Simbody's calcM and station Jacobians
   std::vector<Active> active_;
   std::vector<double> M_;
   SimTK::Vector residual_;

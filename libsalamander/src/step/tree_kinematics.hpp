@@ -29,7 +29,6 @@ class TreeKinematics {
                        std::vector<std::pair<int, SimTK::Vec3>>* columns) const;
   /// Renormalises the Free mobilizers' quaternions in a q vector (as normalizeQuaternions).
   void NormalizeQuaternions(double* q) const;
-  int nu() const { return nu_; }
 
  private:
   enum class Kind { kPin, kUniversal, kFree };
