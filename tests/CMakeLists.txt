@@ -20,8 +20,19 @@ function(salamander_test name)
   if(T_FILTER)
     set(_filter TEST_FILTER "${T_FILTER}")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${_filter}
-    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${_filter} TEST_LIST ${name}_TESTS
+    PROPERTIES TIMEOUT ${T_TIMEOUT})
+  # Labels are set by a ctest include file that runs after the discovered list: passed through
+  # gtest_discover_tests' PROPERTIES, a list of labels lost all but its first ("cpg;slow" became
+  # LABELS cpg, and "slow" never excluded anything).
+  if(T_LABELS)
+    set(_labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+    file(WRITE ${_labels_file}
+      "if(DEFINED ${name}_TESTS)\n"
+      "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_labels_file})
+  endif()
 endfunction()
 
 file(GLOB _test_cmake CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)

@@ -25,8 +25,10 @@ foreach(_mode jobs_equal_serial signals bad_input write_back timeout)
             --config-dir ${PROJECT_SOURCE_DIR}/config --work ${_sal_exp_work}/${_mode}
             --sim $<TARGET_FILE:salamander-sim>
             --hang-plugin $<TARGET_FILE:broken_step_hangs>)
+  set(_labels experiment)
+  if(_mode MATCHES "^(jobs_equal_serial|signals)$")
+    list(APPEND _labels slow)  # whole simulated trials: 65-80 s in Release, 90-100 s under asan
+  endif()
   set_tests_properties(experiment_${_mode} PROPERTIES
-    LABELS experiment TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+    LABELS "${_labels}" TIMEOUT 600 ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 endforeach()
-# jobs_equal_serial and signals run simulated trials: measured 29 s and 24 s wall on a loaded
-# 2-core box (2026-12-12), under the 60 s of label "slow".

@@ -29,8 +29,14 @@ foreach(_trial ${_sal_plot_trials})
             --plot ${SALAMANDER_PLOT_EXECUTABLE}
             --sim $<TARGET_FILE:salamander-sim> --analyze $<TARGET_FILE:salamander-analyze>
             --config ${_config} --duration ${_duration} --work ${_sal_plot_work}/${_config})
+  # The ground gaits' 2 s trials take ~30 s each in Release: "slow" keeps them out of the
+  # sanitizer suite (the figures code is Python; the trial is run under asan by other tests).
+  set(_labels figures)
+  if(_config MATCHES "^(walking|trotting|cpg-walking)$")
+    list(APPEND _labels slow)
+  endif()
   set_tests_properties(plot_${_config} PROPERTIES
-    LABELS figures TIMEOUT 300 ENVIRONMENT "${_sal_plot_env}")
+    LABELS "${_labels}" TIMEOUT 300 ENVIRONMENT "${_sal_plot_env}")
 endforeach()
 
 add_test(NAME plot_bad_input
