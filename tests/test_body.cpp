@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -473,6 +474,31 @@ TEST(Standing, RestsOnFourFeet) {
   EXPECT_LT(feet, 1.05 * W);
 }
 
+TEST(Standing, PushedOverItFallsAndSaysSo) {
+  // A body lifted on its left side and pushed to the right rolls over. A trunk tilted past 90
+  // degrees is a fall (DESIGN 16), not a numerical fault: Step() does not throw, fall() names
+  // the segment and its tilt, and the first fall is kept while stepping goes on.
+  Simulation sim(Model(), Settings(Environment::kGround, true));
+  SetTonicStance(sim, 0.2, false);
+  sim.RunUntil(0.5);
+  EXPECT_EQ(sim.fall(), "");
+  const double W = sim.total_mass_kg() * kG;
+  for (const char* thigh : {"lf_thigh", "lh_thigh"}) sim.SetExternalForce(thigh, {0, -0.5 * W, 1.5 * W});
+  double t_fall = -1;
+  for (int k = 0; k < 2000 && t_fall < 0; ++k) {
+    ASSERT_NO_THROW(sim.Step());
+    if (!sim.fall().empty()) t_fall = sim.time_s();
+  }
+  std::cout << "fall: " << sim.fall() << "\n";
+  ASSERT_GT(t_fall, 0) << "the body did not fall within 2 s of the push";
+  EXPECT_TRUE(std::regex_search(sim.fall(), std::regex("^t=[0-9.]+ s: segment trunk[0-4] tilted (9[0-9]|1[0-7][0-9])\\.[0-9] "
+                                                       "deg from upright \\(past 90 deg\\): the animal fell$")))
+      << sim.fall();
+  const std::string first = sim.fall();
+  for (int k = 0; k < 20; ++k) sim.Step();
+  EXPECT_EQ(sim.fall(), first);
+}
+
 // ---------------------------------------------------------------------------------------------
 // 5. Joint stops: full activation toward a stop for 1 s, from the rest posture, body floating.
 // The hold (the second half of the second) must stay within the range + 2 deg. The impact
@@ -638,7 +664,7 @@ TEST(Friction, ElasticAnchorsAreSavedAndRestoredBitIdentically) {
   a.SetExternalForce("trunk2", {0.5 * Settled().limit_N, 0, 0});
   a.RunUntil(a.time_s() + 0.1);
   const std::string mid = a.SaveState();
-  EXPECT_NE(mid.find("anchors 24"), std::string::npos);
+  EXPECT_NE(mid.find("anchors 68"), std::string::npos);  // (x, y) per contact: 4 feet, 2 per axial segment
   a.RunUntil(a.time_s() + 0.1);
   Simulation b(ElasticModel(), Settings(Environment::kGround, true));
   b.RestoreState(mid);

@@ -92,15 +92,38 @@ TEST(Faults, HugeStepBlowsUp) {
                         "simulation: {fixed_step_s: 0.05}\n"
                         "telemetry: {period_s: 0.05}\n",
                         "huge_step");
-  ExpectDiverged(o, "^t=[0-9.]+ s: (non-finite state at segment [a-z0-9_]+|kinetic energy|segment [a-z0-9_]+ sank)");
+  ExpectDiverged(o, "^t=[0-9.]+ s: (non-finite state at segment [a-z0-9_]+|kinetic energy|contact [a-z0-9_]+ is [0-9.]+ mm deep)");
 }
 
-TEST(Faults, BodySinksThroughTheGround) {
+TEST(Faults, FoldedLegsLeaveTheBodyOnItsBelly) {
+  // Every muscle off and the legs' tonic stiffness (gamma) removed: the legs fold and the trunk
+  // comes down on the ground. That is contact, not a fault (DESIGN 16): the head, neck and trunk
+  // rims carry the body, and the trial runs to its end.
   ModelParams m = Model();
   Tonic c;
-  c.level_ = 0.0;  // every muscle off: the legs fold and the trunk falls through the ground
-  const Outcome o = RunFault(m, c, "trial: {duration_s: 1.0}\n", "sink");
-  ExpectDiverged(o, "^t=[0-9.]+ s: segment (head|neck|trunk[0-4]) sank to z = -[0-9.]+ mm \\(limit -1 mm\\)");
+  c.level_ = 0.0;
+  for (salamander::MuscleParams* p : {&m.protractor_retractor, &m.abductor_adductor, &m.extensor_flexor}) p->gamma = 0;
+  const Outcome o = RunFault(m, c, "trial: {duration_s: 1.0}\n", "belly");
+  EXPECT_EQ(o.result.status, "ok") << o.result.diagnosis;
+  EXPECT_EQ(o.log.end_status, "ok");
+  ASSERT_FALSE(o.log.samples.empty());
+  const salamander::Sample& last = o.log.samples.back();
+  EXPECT_DOUBLE_EQ(last.time_s, 1.0);
+  // Resting on the ground: pressed in by the contact law's compression under the body's weight
+  // (a fraction of a millimetre), not sunk through it.
+  EXPECT_LT(last.lowest_body_z_m, 0.0);
+  EXPECT_GT(last.lowest_body_z_m, -1e-3);
+}
+
+TEST(Faults, AbsurdGroundStiffnessDiverges) {
+  // A numerical fault on the ground: a contact stiffness 100 times the model's, integrated with
+  // fixed 1 ms steps (no error control), ends as "diverged" with a diagnosis naming the body.
+  ModelParams m = Model();
+  m.contact_stiffness *= 1e2;
+  Tonic c;
+  const Outcome o = RunFault(m, c, "trial: {duration_s: 1.0}\nsimulation: {fixed_step_s: 0.001}\n", "stiff_ground");
+  ExpectDiverged(o, "^t=[0-9.]+ s: (contact [a-z0-9_]+ is [0-9.]+ mm deep, deeper than the ground law allows|"
+                    "kinetic energy .* exceeds 100 m g L .*fastest segment [a-z0-9_]+|non-finite state at segment [a-z0-9_]+)");
 }
 
 TEST(Faults, MalformedAndUnwritableTelemetryFailAtStart) {

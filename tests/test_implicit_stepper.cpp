@@ -26,7 +26,8 @@ using namespace SimTK;
 using salamander::step::ContactLaw;
 using salamander::step::ImplicitStepper;
 using salamander::step::JointForceModel;
-using salamander::step::SphereContact;
+using salamander::step::ContactShape;
+using salamander::step::PointContact;
 
 constexpr double kG = 9.81;
 // The model's ground (config/model/salamander.yaml): k, c, v_t.
@@ -39,7 +40,7 @@ struct BoxOnSpheres {
   SimbodyMatterSubsystem matter{system};
   GeneralForceSubsystem forces{system};
   MobilizedBody::Free box;
-  std::vector<SphereContact> spheres;
+  std::vector<PointContact> spheres;
   State state;
   double mass = 0.1, radius = 2e-3;
 
@@ -50,8 +51,8 @@ struct BoxOnSpheres {
     Force::Gravity(forces, matter, UnitVec3(std::sin(slope_rad), 0, -std::cos(slope_rad)), kG);
     for (double sx : {-1.0, 1.0})
       for (double sy : {-1.0, 1.0})
-        spheres.push_back({"corner", box.getMobilizedBodyIndex(), Vec3(sx * half[0], sy * half[1], -half[2]),
-                           radius, mu});
+        spheres.push_back({"corner", box.getMobilizedBodyIndex(),
+                           ContactShape::Sphere(Vec3(sx * half[0], sy * half[1], -half[2]), radius), mu});
     state = system.realizeTopology();
     system.realizeModel(state);
     // Static penetration of each sphere under a quarter of the normal load.
@@ -136,7 +137,7 @@ TEST(ImplicitStepper, DroppedSphereSettlesAtStaticHuntCrossleyPenetration) {
   MobilizedBody::Free& ball = b.ball;
   const double m = b.m, r = b.r;
   ball.setQToFitTranslation(s, Vec3(0, 0, r + 1e-3));
-  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), Vec3(0), r, 1.0}}, kGround, nullptr);
+  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), ContactShape::Sphere(Vec3(0), r), 1.0}}, kGround, nullptr);
   for (int k = 0; k < 1000; ++k) stepper.Advance(s, 1e-3, 4);
   const double depth = r - ball.getBodyOriginLocation(s)[2];
   const double expected = std::pow(m * kG / kGround.stiffness, 2.0 / 3.0);
@@ -275,7 +276,7 @@ TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
   const ContactLaw absurd{1e30, 3.0, 0.01};
   salamander::step::ImplicitSettings settings;
   settings.max_newton_iterations = 8;
-  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), Vec3(0), r, 1.0}}, absurd, nullptr,
+  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), ContactShape::Sphere(Vec3(0), r), 1.0}}, absurd, nullptr,
                           settings);
   try {
     for (int k = 0; k < 10; ++k) stepper.Advance(s, 1e-3, 1);
@@ -327,16 +328,16 @@ TEST(TreeKinematics, MassMatrixAndStationJacobiansEqualSimbodys) {
   double jerr = 0;
   for (const auto& c : body.contacts) {
     const MobilizedBody& mb = matter.getMobilizedBody(c.body);
-    const Vec3 p = mb.findStationLocationInGround(s, c.centre);
+    const Vec3 p = mb.findStationLocationInGround(s, c.shape.centre);
     std::vector<std::pair<int, Vec3>> cols;
     kin.StationJacobian(c.body, p, &cols);
     RowVector_<Vec3> JS;
-    matter.calcStationJacobian(s, c.body, c.centre, JS);
+    matter.calcStationJacobian(s, c.body, c.shape.centre, JS);
     std::vector<Vec3> dense(n, Vec3(0));
     for (const auto& [j, v] : cols) dense[j] = v;
     for (int j = 0; j < n; ++j) jerr = std::max(jerr, (dense[j] - JS[j]).norm());
   }
-  std::printf("station Jacobians (12 contacts): max error %.3e m/s per unit u\n", jerr);
+  std::printf("station Jacobians (%zu contacts): max error %.3e m/s per unit u\n", body.contacts.size(), jerr);
   EXPECT_LE(jerr, 1e-13);
 }
 

@@ -472,15 +472,14 @@ TEST(Metrics, TiltedTrunkIsNotUpright) {
   EXPECT_TRUE(ComputeMetrics(s, WalkOptions()).upright);
 }
 
-TEST(Metrics, BelowGroundIsNotUprightOnGroundOnly) {
+TEST(Metrics, BodyOnTheGroundIsStillUpright) {
+  // The head or belly pressed into the ground is contact (DESIGN 16), not a fall: upright is the
+  // trunk's tilt alone, on the ground and in water.
   std::vector<Sample> s = MakeWalk();
   s[4000].lowest_body_z_m = -1e-4;
   MetricsOptions o = WalkOptions();
-  EXPECT_FALSE(ComputeMetrics(s, o).upright);
-  o.on_ground = false;
   EXPECT_TRUE(ComputeMetrics(s, o).upright);
-  s[4000].lowest_body_z_m = 0.0;  // exactly on the ground counts as upright
-  o.on_ground = true;
+  o.on_ground = false;
   EXPECT_TRUE(ComputeMetrics(s, o).upright);
 }
 

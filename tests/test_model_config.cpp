@@ -114,7 +114,9 @@ TEST(ModelConfig, RealModelLoads) {
   EXPECT_DOUBLE_EQ(p.stop_damping, 20e-6);
   EXPECT_DOUBLE_EQ(p.transition_velocity, 0.01);
   EXPECT_DOUBLE_EQ(p.drag_across, 1.0);
-  EXPECT_TRUE(p.neutrally_buoyant);
+  EXPECT_DOUBLE_EQ(p.relative_density, 1.0);
+  EXPECT_DOUBLE_EQ(p.lung_offset, 0.0);
+  EXPECT_DOUBLE_EQ(p.body_friction, 0.2);
 }
 
 TEST_F(BadModel, UnknownKey) {
@@ -178,9 +180,19 @@ TEST_F(BadModel, WrongType) {
   const std::string v = ReplaceOnce(text_, "mass_g: 5.53", "mass_g: heavy");
   ExpectRejected("wrong_type", v, LineOf(v, "heavy"),
                  {"key 'body.segments[4].mass_g'", "expected a number", "'heavy'"});
-  const std::string w = ReplaceOnce(text_, "neutrally_buoyant: true", "neutrally_buoyant: maybe");
+  const std::string w = ReplaceOnce(text_, "neck_uses_trunk_row: true", "neck_uses_trunk_row: maybe");
   ExpectRejected("wrong_bool", w, LineOf(w, "maybe"),
-                 {"key 'water.neutrally_buoyant'", "expected true or false"});
+                 {"key 'muscles.neck_uses_trunk_row'", "expected true or false"});
+}
+
+// A model file of 0.1 with the replaced buoyancy switch: the error says what replaced it.
+TEST_F(BadModel, ReplacedBuoyancyKey) {
+  const std::string v = ReplaceOnce(text_, "  relative_density: 1.0\n", "  neutrally_buoyant: true\n");
+  ExpectRejected("old_buoyancy", v, LineOf(v, "neutrally_buoyant"),
+                 {"key 'water.neutrally_buoyant' was replaced", "'water.relative_density'",
+                  "1.0 is the old neutral model"});
+  const std::string w = ReplaceOnce(text_, "relative_density: 1.0", "relative_density: 0");
+  ExpectRejected("zero_density", w, LineOf(w, "relative_density: 0"), {"key 'water.relative_density'", "0"});
 }
 
 TEST_F(BadModel, NegativeMass) {

@@ -200,7 +200,7 @@ TEST(SimCli, HelpAndVersionExit0) {
   RunResult r = Sim("--help");
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_CONTAINS(r.out, "usage: salamander-sim --config FILE|NAME");
-  EXPECT_CONTAINS(r.out, "Exit codes: 0 ok; 1 bad input");
+  EXPECT_CONTAINS(r.out, "Exit codes: 0 ok, or fell");
   for (const char* flag : {"--config", "--model", "--controller", "--set", "--duration", "--seed",
                            "--summary-json", "--log", "--snapshot-at", "--snapshot", "--resume",
                            "--print-config", "--list-plugins", "--quiet", "--version"})

@@ -76,7 +76,9 @@ muscles:
     - {alpha_Nmm: 3.0, beta_Nmm: 5.0,  gamma_Nmm: 1.5, delta_Nmm_ms: 0.036}
   extra_damping_Nmm_ms: 0.0     # a named deviation from Table 2, off (0) by default
 
-# Ground (DESIGN 6): only the feet and the tail segments touch it. Our own point contact:
+# Ground (DESIGN 6, 16): the feet, and every axial segment along its cylinder's lowest line
+# (held at the line's two ends; head, neck and trunk too, so that a body on the ground rests on
+# it instead of passing through). Our own point contact:
 # Hunt-Crossley normal force F = k d^1.5 (1 + 1.5 c v_in) and regularised Coulomb friction
 # F_t = -mu F_n v/v_t below the transition velocity v_t, -mu F_n v/|v| above.
 # A loaded foot pushed with F < mu W creeps at v_t F / (mu W): the stiction bound.
@@ -85,6 +87,7 @@ ground:
   dissipation_s_m: 3.0
   foot_friction: 1.0
   tail_friction: 0.2
+  body_friction: 0.2            # head, neck, trunk: low, as the tail's (docs/decisions.md)
   transition_velocity_m_s: 0.01
   # regularised (above) or elastic: a spring-damper to a ground anchor per contact, capped at
   # mu F_n, the anchor sliding when the cap is reached (no creep; then also give
@@ -98,4 +101,8 @@ water:
   density_kg_m3: 1000.0
   drag_across: 1.0              # lateral and vertical
   drag_along: 0.05              # axial
-  neutrally_buoyant: true
+  # Buoyancy: the displaced water's weight, body weight / relative_density, at each segment's
+  # centre of volume; the trunk's raised by lung_offset_mm along its dorsal axis (a righting
+  # moment). 1.0 and 0: neutral at every centre of mass, no righting moment (docs/decisions.md).
+  relative_density: 1.0
+  lung_offset_mm: 0.0

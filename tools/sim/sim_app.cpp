@@ -86,8 +86,9 @@ bit-identical to the uninterrupted one. With cpodes (internal BDF history that i
 and with the cpg plugin's default CVODE mode (restart_each_tick: false) it agrees only to the
 integrators' accuracy.
 
-Exit codes: 0 ok; 1 bad input (config, flags, plugin); 2 the trial diverged or the controller
-failed; 130/143 interrupted by SIGINT/SIGTERM.
+Exit codes: 0 ok, or fell (a trunk segment tilted past 90 degrees: the animal fell over, the
+trial stops there; a result, not a fault); 1 bad input (config, flags, plugin); 2 the trial
+diverged or the controller failed; 130/143 interrupted by SIGINT/SIGTERM.
 )";
 
 struct Args {
@@ -371,6 +372,7 @@ int Run(int argc, char** argv) {
     WriteFileAtomically(a.timing_json, buf, "--timing-json");
   }
   if (r.status == "interrupted") return 128 + static_cast<int>(g_signal ? g_signal : SIGINT);
+  if (r.status == "fell") return 0;  // the animal fell; the software worked (docs/metrics.md)
   if (r.status != "ok") {
     if (a.quiet) return 2;
     std::fprintf(stderr, "salamander-sim: trial stopped: %s\n", r.diagnosis.c_str());

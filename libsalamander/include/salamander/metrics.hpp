@@ -27,7 +27,7 @@ inline constexpr double kMetricsMaxCycles = 1e6;
 /// What ComputeMetrics needs to know besides the samples.
 struct MetricsOptions {
   double cycle_period_s = 0;        ///< gait cycle period T, s; <= 0: unknown, 1 s windows are used
-  bool on_ground = true;            ///< false in water: no gait metrics, no ground-clearance check
+  bool on_ground = true;            ///< false in water: no gait metrics
   double body_length_m = 0.216;     ///< body length used for BL/s, m
   double total_mass_kg = 0.03814;   ///< mass for the cost of transport, kg
   double gravity_m_s2 = 9.81;       ///< |g| for the cost of transport, m/s^2
@@ -45,7 +45,7 @@ struct Metrics {
   double speed_m_s = kNaN;     ///< horizontal COM displacement over the window / its length, m/s
   double speed_bl_s = kNaN;    ///< speed_m_s / body length, BL/s
   double heading_change_deg = kNaN;  ///< unwrapped direction of locomotion from +x, deg, left > 0
-  bool upright = true;         ///< trunk never tilted past 45 deg (and, on ground, never below z=0)
+  bool upright = true;         ///< every trunk segment within 45 deg of vertical at every sample
   bool forward = false;        ///< window x-speed >= 0.1 BL/s
   bool has_gait = false;       ///< false in water: duty_factor, support_fraction, stance/swing NaN
   std::array<double, 4> duty_factor{kNaN, kNaN, kNaN, kNaN};  ///< per limb (lf, rf, lh, rh), [0, 1]

@@ -58,6 +58,7 @@ struct ModelParams {
   double contact_stiffness = 0;    ///< N/m^1.5
   double contact_dissipation = 0;  ///< s/m
   double foot_friction = 0, tail_friction = 0;
+  double body_friction = 0;        ///< head, neck and trunk on the ground (DESIGN 16)
   double transition_velocity = 0;  ///< m/s (regularised friction)
   /// Tangential contact model: "regularised" (viscous below transition_velocity) or "elastic"
   /// (a spring-damper to a ground anchor that slides when the force reaches mu F_n).
@@ -68,7 +69,12 @@ struct ModelParams {
   // Water.
   double water_density = 0;  ///< kg/m^3
   double drag_across = 0, drag_along = 0;
-  bool neutrally_buoyant = true;
+  /// Body density / water density: buoyancy = weight / relative_density, at each segment's
+  /// centre of volume (1.0: neutral, buoyancy cancels gravity segment by segment).
+  double relative_density = 1.0;
+  /// The trunk segments' centre of buoyancy sits this far above their centre of mass along
+  /// their dorsal axis (the lungs), m; 0: none.
+  double lung_offset = 0;
 
   double total_mass_kg() const;     ///< sum over segments and legs (from the parameters)
 };

@@ -50,7 +50,8 @@ struct SimulationSettings {
   IntegratorSettings integrator;
 };
 
-/// Thrown when the trial diverges (non-finite state, runaway energy, penetration, stall).
+/// Thrown when the integration fails (non-finite state, runaway energy, a contact deeper than
+/// the ground law allows, a stalled integrator): a numerical fault, not a fall.
 class DivergenceError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -88,6 +89,9 @@ class Simulation {
 
   /// Advances one control step. @throws DivergenceError with a diagnosis.
   void Step();
+  /// "" until a step ends with a trunk segment tilted past 90 degrees; then that fall's
+  /// diagnosis (kept). A trial ends there with status "fell"; stepping on is allowed.
+  const std::string& fall() const;
   /// Steps until time_s() >= t (to the nearest control tick).
   void RunUntil(double t_s);
 
@@ -120,7 +124,7 @@ class Simulation {
   double SegmentYawInertia(const std::string& segment) const;
   /// Lowest point of each axial segment's surface (m).
   std::vector<double> SegmentLowestZ() const;
-  /// Which contact points touch the ground now: names like "lf_foot", "tail3".
+  /// Which contact points touch the ground now: names like "lf_foot", "tail3_rear", "head_front".
   std::vector<std::string> ContactsTouching() const;
   /// Water force on one segment at the current state, in world (N).
   std::array<double, 3> WaterForce(const std::string& segment) const;

@@ -91,7 +91,7 @@ class TelemetryWriter {
   /// @throws TelemetryError on a size mismatch, a publish/write failure, or if closed.
   void WriteSample(const Sample& sample, const std::vector<std::string>& controller_names,
                    const std::vector<double>& controller_values);
-  /// Sends <prefix>TRIAL_END. status: "ok", "diverged", "controller_failed" or "interrupted".
+  /// Sends <prefix>TRIAL_END. status: "ok", "fell", "diverged", "controller_failed" or "interrupted".
   void WriteEnd(int64_t utime, double time_s, const std::string& status,
                 const std::string& diagnosis);
   /// Flushes and closes the log and the LCM instance. Idempotent (a second call does nothing).

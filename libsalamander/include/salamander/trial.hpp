@@ -118,7 +118,9 @@ struct TrialOptions {
 };
 
 struct TrialResult {
-  std::string status = "ok";  ///< ok | diverged | controller_failed | interrupted | telemetry_failed
+  /// ok | fell (a trunk segment tilted past 90 deg: the trial ended, the software worked) |
+  /// diverged (a numerical fault) | controller_failed | interrupted | telemetry_failed
+  std::string status = "ok";
   std::string diagnosis;
   double sim_time_s = 0;
   double wall_s = 0;

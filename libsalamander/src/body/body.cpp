@@ -5,6 +5,7 @@
 #include <map>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 namespace salamander::body {
 
@@ -187,8 +188,9 @@ BodyTree::BodyTree(const ModelParams& model, SimbodyMatterSubsystem& matter) : m
     joints.push_back(pro);
     joints.push_back(abd);
     joints.push_back(knee);
-    contacts.push_back({ln + "_foot", sh.getMobilizedBodyIndex(), Vec3(g.shank_dir) * g.shank_len,
-                        g.radius, model.foot_friction, static_cast<int>(l)});
+    contacts.push_back({ln + "_foot", sh.getMobilizedBodyIndex(),
+                        step::ContactShape::Sphere(Vec3(g.shank_dir) * g.shank_len, g.radius),
+                        model.foot_friction, static_cast<int>(l), -1});
   }
   // Order joints as JointNames().
   std::vector<Joint> ordered;
@@ -198,10 +200,16 @@ BodyTree::BodyTree(const ModelParams& model, SimbodyMatterSubsystem& matter) : m
   if (ordered.size() != kNumJoints) throw std::logic_error("joint table incomplete");
   joints = ordered;
 
-  // Tail contact: a sphere of half the segment height at the rear end of every tail segment.
-  for (size_t i = kTail7; i <= kTail0; ++i)
-    contacts.push_back({model.segments[i].name, segments[i].getMobilizedBodyIndex(),
-                        Vec3(-axial[i].length / 2, 0, 0), axial[i].b, model.tail_friction, -1});
+  // Body contact (DESIGN 16): every axial segment's lowest line, held at its front and rear end
+  // faces; the tail's friction for the tail, the body's for head, neck and trunk.
+  for (size_t i = 0; i < kNumAxialSegments; ++i) {
+    const double mu = IsTail(i) ? model.tail_friction : model.body_friction;
+    for (const auto& [end, x] : {std::pair<const char*, double>{"_front", axial[i].length / 2},
+                                 {"_rear", -axial[i].length / 2}})
+      contacts.push_back({model.segments[i].name + end, segments[i].getMobilizedBodyIndex(),
+                          step::ContactShape::EllipticRim(Vec3(x, 0, 0), axial[i].a, axial[i].b), mu, -1,
+                          static_cast<int>(i)});
+  }
 }
 
 void BodyTree::BindIndices(const State& s) {
@@ -228,8 +236,9 @@ void BodyTree::Place(const MultibodySystem& system, State& s, uint64_t seed, boo
   segments[kRoot].setQToFitTransform(s, Transform(Vec3(0, 0, 0.1)));
   system.realize(s, Stage::Position);
   double min_foot = Infinity;
+  Vec3 point;
   for (const auto& c : contacts)
-    if (c.limb >= 0) min_foot = std::min(min_foot, Mobod(c).findStationLocationInGround(s, c.centre)[2] - c.radius);
+    if (c.limb >= 0) min_foot = std::min(min_foot, -c.shape.Lowest(Mobod(c).getBodyTransform(s), &point));
   root_z0 = 0.1 - min_foot + 0.5e-3 + (on_ground ? dz : 0.0);
   segments[kRoot].setQToFitTransform(s, Transform(Vec3(0, 0, root_z0)));
   // Tail pitch: its rest angle, or less so that the tail tip starts clear of the ground.
@@ -240,7 +249,8 @@ void BodyTree::Place(const MultibodySystem& system, State& s, uint64_t seed, boo
     system.realize(s, Stage::Position);
     double lowest = Infinity;
     for (const auto& c : contacts)
-      if (c.limb < 0) lowest = std::min(lowest, Mobod(c).findStationLocationInGround(s, c.centre)[2] - c.radius);
+      if (c.segment >= 0 && IsTail(static_cast<size_t>(c.segment)))
+        lowest = std::min(lowest, -c.shape.Lowest(Mobod(c).getBodyTransform(s), &point));
     if (lowest > 0 || !on_ground) break;
   }
   system.realize(s, Stage::Velocity);

@@ -12,6 +12,8 @@
 // Solids: axial segments are elliptic cylinders (length along x, width along y, height along z)
 // of uniform density, frame at the centre; thighs and shanks are solid cylinders, frame at the
 // proximal joint. The foot is a contact sphere of the shank's radius at the shank tip (no mass).
+// Every axial segment rests on the ground along its cylinder's lowest line, held at its two
+// ends (step/contact_shape.hpp).
 #include <Simbody.h>
 
 #include <array>
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "body/body_plan.hpp"
+#include "step/contact_shape.hpp"
 #include "salamander/model.hpp"
 #include "salamander/sample.hpp"
 
@@ -40,14 +43,14 @@ struct Joint {
   bool passive_spring = false;           ///< tail pitch: gamma/delta only, no muscles
 };
 
-/// A contact sphere: a foot, or the rear end of a tail segment.
+/// A ground contact: a foot's sphere, or one end of an axial segment's lowest line (DESIGN 16).
 struct ContactPoint {
-  std::string name;
+  std::string name;              ///< "lf_foot", or "<segment>_front" / "<segment>_rear"
   SimTK::MobilizedBodyIndex body;
-  SimTK::Vec3 centre;  ///< sphere centre in the body frame, m
-  double radius;       ///< m
-  double mu;           ///< Coulomb friction coefficient
-  int limb;            ///< 0..3 for feet, -1 for the tail
+  step::ContactShape shape;      ///< the sphere, or the end face's rim
+  double mu;                     ///< Coulomb friction coefficient
+  int limb;                      ///< 0..3 for feet, -1 for axial segments
+  int segment;                   ///< the axial segment (SegmentNames() index), -1 for feet
 };
 
 struct LegGeom {
@@ -93,7 +96,7 @@ class BodyTree {
   std::array<AxialGeom, kNumAxialSegments> axial{};
   std::array<LegGeom, kNumLimbs> legs{};
   std::vector<Joint> joints;           ///< JointNames() order
-  std::vector<ContactPoint> contacts;  ///< 4 feet (limb order), then the 8 tail segments
+  std::vector<ContactPoint> contacts;  ///< 4 feet (limb order), then front and rear of each axial segment
   double root_z0 = 0;                  ///< the root's release height (Place), m
 
  private:

@@ -185,7 +185,6 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
   for (size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
     if (!TrunkUpright(s, i)) m.upright = false;
-    if (options.on_ground && !(s.lowest_body_z_m >= 0.0)) m.upright = false;
   }
 
   // Gait: samples in [ws, we) (edges within kMetricsTimeEps).

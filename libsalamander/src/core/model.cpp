@@ -45,6 +45,7 @@ std::vector<NumericKey> DeclareModelKeys() {
   k.push_back({"ground.dissipation_s_m", "s/m", kNonNegative});
   k.push_back({"ground.foot_friction", "", kNonNegative});
   k.push_back({"ground.tail_friction", "", kNonNegative});
+  k.push_back({"ground.body_friction", "", kNonNegative});
   k.push_back({"ground.transition_velocity_m_s", "m/s", kPositive});
   k.push_back({"ground.friction_stiffness_N_m", "N/m", kPositive});
   k.push_back({"ground.friction_damping_N_s_m", "N·s/m", kNonNegative});
@@ -52,6 +53,8 @@ std::vector<NumericKey> DeclareModelKeys() {
   k.push_back({"water.density_kg_m3", "kg/m³", kPositive});
   k.push_back({"water.drag_across", "", kNonNegative});
   k.push_back({"water.drag_along", "", kNonNegative});
+  k.push_back({"water.relative_density", "", {0.1, 10}});
+  k.push_back({"water.lung_offset_mm", "mm", {0, 20}});
   return k;
 }
 
@@ -243,13 +246,14 @@ ModelParams LoadModel(const ConfigNode& root) {
   p.extra_damping = Num(mus, "extra_damping_Nmm_ms") * kNmmMs;
 
   ConfigNode g = root["ground"];
-  g.CheckKeys({"stiffness_N_m1_5", "dissipation_s_m", "foot_friction", "tail_friction",
+  g.CheckKeys({"stiffness_N_m1_5", "dissipation_s_m", "foot_friction", "tail_friction", "body_friction",
                "transition_velocity_m_s", "foot_down_threshold_body_weight", "friction_model",
                "friction_stiffness_N_m", "friction_damping_N_s_m"});
   p.contact_stiffness = Num(g, "stiffness_N_m1_5");
   p.contact_dissipation = Num(g, "dissipation_s_m");
   p.foot_friction = Num(g, "foot_friction");
   p.tail_friction = Num(g, "tail_friction");
+  p.body_friction = Num(g, "body_friction");
   p.transition_velocity = Num(g, "transition_velocity_m_s");
   p.friction_model = g["friction_model"].AsString();
   if (p.friction_model != "regularised" && p.friction_model != "elastic")
@@ -262,11 +266,16 @@ ModelParams LoadModel(const ConfigNode& root) {
   p.foot_down_threshold_bw = Num(g, "foot_down_threshold_body_weight");
 
   ConfigNode w = root["water"];
-  w.CheckKeys({"density_kg_m3", "drag_across", "drag_along", "neutrally_buoyant"});
+  if (w.Has("neutrally_buoyant"))
+    w["neutrally_buoyant"].Fail("key 'water.neutrally_buoyant' was replaced in 0.2 by 'water.relative_density' "
+                                "(body density / water density; 1.0 is the old neutral model) and "
+                                "'water.lung_offset_mm' (0 for the old model)");
+  w.CheckKeys({"density_kg_m3", "drag_across", "drag_along", "relative_density", "lung_offset_mm"});
   p.water_density = Num(w, "density_kg_m3");
   p.drag_across = Num(w, "drag_across");
   p.drag_along = Num(w, "drag_along");
-  p.neutrally_buoyant = w["neutrally_buoyant"].AsBool();
+  p.relative_density = Num(w, "relative_density");
+  p.lung_offset = Num(w, "lung_offset_mm") * 1e-3;
   return p;
 }
 

@@ -10,10 +10,9 @@ using namespace SimTK;
 bool GroundContact::ContactForce(const State& s, size_t ci, Vec3* point, Vec3* force) const {
   const body::ContactPoint& c = body_.contacts[ci];
   const MobilizedBody& b = body_.Mobod(c);
-  const Vec3 p = b.findStationLocationInGround(s, c.centre);
-  const double depth = c.radius - p[2];
+  Vec3 cp;
+  const double depth = c.shape.Lowest(b.getBodyTransform(s), &cp);
   if (depth <= 0) return false;
-  const Vec3 cp = p - Vec3(0, 0, c.radius);
   const Vec3 v = b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, cp));
   const double fn = std::max(0.0, model_.contact_stiffness * std::pow(depth, 1.5) *
                                       (1 - 1.5 * model_.contact_dissipation * v[2]));

@@ -40,10 +40,15 @@ void Water::Apply(const State& s, Vector_<SpatialVec>& body_forces, Vector&) con
     const MobilizedBody& b = body_.segments[i];
     const Vec3 station = body_.SegmentCentreStation(i);
     b.applyForceToBodyPoint(s, station, Drag(s, i), body_forces);
-    // Buoyancy cancels the gravity in force now (none when a test turned gravity off).
+    // Buoyancy (DESIGN 17): the displaced water's weight, m g / relative_density, at the
+    // segment's centre of volume (uniform density: its centre of mass), for the trunk raised by
+    // the lung offset along the dorsal axis. Scaled with gravity (none when a test turned it off).
     const double g = gravity_.getMagnitude(s);
-    if (model_.neutrally_buoyant && g > 0)
-      b.applyForceToBodyPoint(s, station, Vec3(0, 0, b.getBodyMass(s) * g), body_forces);
+    if (g > 0) {
+      const bool lungs = model_.lung_offset > 0 && i >= body::kFirstTrunk && i <= body::kLastTrunk;
+      b.applyForceToBodyPoint(s, lungs ? station + Vec3(0, 0, model_.lung_offset) : station,
+                              Vec3(0, 0, b.getBodyMass(s) * g / model_.relative_density), body_forces);
+    }
   }
 }
 

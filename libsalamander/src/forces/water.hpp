@@ -1,6 +1,7 @@
 #pragma once
 // Water (DESIGN 6): quadratic drag on every segment, per axis of the segment's own frame,
-// F = -1/2 rho C A v|v|, and buoyancy that cancels gravity (the body is neutrally buoyant).
+// F = -1/2 rho C A v|v|, and buoyancy: each segment's weight / water.relative_density at its centre of volume (1.0:
+// neutral), the trunk's raised by water.lung_offset_mm.
 #include "body/body.hpp"
 #include "forces/force_term.hpp"
 

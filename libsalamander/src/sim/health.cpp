@@ -1,5 +1,7 @@
 #include "sim/health.hpp"
 
+#include <cmath>
+#include <algorithm>
 #include <cstdio>
 
 #include "salamander/simulation.hpp"
@@ -8,7 +10,11 @@ namespace salamander::sim {
 
 using namespace SimTK;
 
-void CheckHealth(const body::BodyTree& body, const MultibodySystem& system,
+double MaxContactDepth(const HealthLimits& limits) {
+  return std::pow(100 * limits.total_mass_kg * body::kGravity / limits.contact_stiffness, 2.0 / 3.0);
+}
+
+std::string CheckHealth(const body::BodyTree& body, const MultibodySystem& system,
                  const SimbodyMatterSubsystem& matter, const State& s,
                  const std::vector<std::string>& segment_names, const HealthLimits& limits) {
   char buf[256];
@@ -48,15 +54,29 @@ void CheckHealth(const body::BodyTree& body, const MultibodySystem& system,
     throw DivergenceError(buf);
   }
   if (limits.on_ground) {
-    for (size_t i = 0; i < body::kNumAxialSegments; ++i) {
-      const double z = body.LowestZ(s, i);
-      if (z < -1e-3) {
-        std::snprintf(buf, sizeof buf, "t=%.6f s: segment %s sank to z = %.2f mm (limit -1 mm)",
-                      s.getTime(), segment_names[i].c_str(), z * 1e3);
+    const double limit_depth = MaxContactDepth(limits);
+    for (const body::ContactPoint& c : body.contacts) {
+      Vec3 point;
+      const double depth = c.shape.Lowest(body.Mobod(c).getBodyTransform(s), &point);
+      if (depth > limit_depth) {
+        std::snprintf(buf, sizeof buf,
+                      "t=%.6f s: contact %s is %.2f mm deep, deeper than the ground law allows "
+                      "(%.3g mm carries 100 body weights); the trial diverged",
+                      s.getTime(), c.name.c_str(), depth * 1e3, limit_depth * 1e3);
         throw DivergenceError(buf);
       }
     }
   }
+  // A fall: a trunk segment's dorsal axis below the horizontal.
+  for (size_t i = body::kFirstTrunk; i <= body::kLastTrunk; ++i) {
+    const double dz = body.segments[i].getBodyRotation(s).asMat33()(2, 2);
+    if (dz < 0) {
+      std::snprintf(buf, sizeof buf, "t=%.6f s: segment %s tilted %.1f deg from upright (past 90 deg): the animal fell",
+                    s.getTime(), segment_names[i].c_str(), std::acos(std::max(-1.0, dz)) * 180 / M_PI);
+      return buf;
+    }
+  }
+  return "";
 }
 
 }  // namespace salamander::sim

@@ -50,7 +50,7 @@ void Simulation::FillSample(Sample* out) const {
   for (size_t ci = 0; ci < b.contacts.size(); ++ci) {
     const body::ContactPoint& c = b.contacts[ci];
     if (c.limb < 0) continue;
-    const Vec3 p = b.Mobod(c).findStationLocationInGround(s, c.centre);
+    const Vec3 p = b.Mobod(c).findStationLocationInGround(s, c.shape.centre);
     for (int k = 0; k < 3; ++k) x.foot_position_m[c.limb][k] = p[k];
     const double fn = m.FootNormalForce(s, ci);
     x.foot_force_N[c.limb] = fn;
@@ -145,8 +145,8 @@ std::vector<std::string> Simulation::ContactsTouching() const {
   impl_->system.realize(s, Stage::Velocity);
   std::vector<std::string> out;
   for (const auto& c : impl_->body->contacts) {
-    const Vec3 p = impl_->body->Mobod(c).findStationLocationInGround(s, c.centre);
-    if (p[2] < c.radius) out.push_back(c.name);
+    Vec3 p;
+    if (c.shape.Lowest(impl_->body->Mobod(c).getBodyTransform(s), &p) > 0) out.push_back(c.name);
   }
   return out;
 }

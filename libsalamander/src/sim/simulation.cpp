@@ -51,11 +51,11 @@ void Simulation::Impl::Build() {
   Force::Custom(forces, new forces::ModelForces(terms, ground.get(), elastic, body::kNumMuscles,
                                                 body->contacts.size(), &slots));
   if (implicit_step) {
-    std::vector<step::SphereContact> spheres;
+    std::vector<step::PointContact> points;
     if (on_ground())
-      for (const body::ContactPoint& c : body->contacts) spheres.push_back({c.name, c.body, c.centre, c.radius, c.mu});
+      for (const body::ContactPoint& c : body->contacts) points.push_back({c.name, c.body, c.shape, c.mu});
     implicit = std::make_unique<step::ImplicitStepper>(
-        system, spheres,
+        system, points,
         step::ContactLaw{model.contact_stiffness, model.contact_dissipation, model.transition_velocity},
         joint_torques.get());
   }
@@ -71,9 +71,13 @@ void Simulation::Impl::Place() {
   heading = body->Heading(state);
 }
 
-void Simulation::Impl::CheckHealth() const {
-  sim::CheckHealth(*body, system, matter, S(), segment_names, {total_mass, on_ground()});
+void Simulation::Impl::CheckHealth() {
+  const std::string f =
+      sim::CheckHealth(*body, system, matter, S(), segment_names, {total_mass, on_ground(), model.contact_stiffness});
+  if (fall.empty()) fall = f;
 }
+
+const std::string& Simulation::fall() const { return impl_->fall; }
 
 Simulation::Simulation(const ModelParams& model, const SimulationSettings& settings)
     : impl_(std::make_unique<Impl>(model, settings)) {
@@ -261,17 +265,20 @@ std::string Simulation::Describe() const {
   o << "environment: " << EnvironmentName(m.settings.environment) << "\n";
   const bool elastic = m.model.friction_model == "elastic";
   if (m.on_ground())
-    o << "contact: point spheres (4 feet, 8 tail) on z=0, Hunt-Crossley k " << m.model.contact_stiffness
+    o << "contact: 4 foot spheres and the lowest line of each of the 15 axial segments (held at its ends) "
+         "on z=0, Hunt-Crossley k " << m.model.contact_stiffness
       << " N/m^1.5, c " << m.model.contact_dissipation << " s/m; "
       << (elastic ? "elastic" : "regularised") << " Coulomb friction mu " << m.model.foot_friction
-      << " (feet), " << m.model.tail_friction << " (tail), "
+      << " (feet), " << m.model.tail_friction << " (tail), " << m.model.body_friction << " (head, neck, trunk), "
       << (elastic ? "anchor spring " + std::to_string(m.model.friction_stiffness) + " N/m, damper " +
                         std::to_string(m.model.friction_damping) + " N s/m\n"
                   : "transition velocity " + std::to_string(m.model.transition_velocity) + " m/s\n");
   else
     o << "water: quadratic drag rho " << m.model.water_density << " kg/m^3, C across "
       << m.model.drag_across << ", along " << m.model.drag_along
-      << (m.model.neutrally_buoyant ? ", neutrally buoyant" : "") << "\n";
+      << ", relative density " << m.model.relative_density
+      << (m.model.relative_density == 1.0 ? " (neutral)" : "") << ", lung offset "
+      << m.model.lung_offset * 1e3 << " mm\n";
   return o.str();
 }
 

@@ -61,6 +61,7 @@ struct Simulation::Impl {
   int64_t tick = 0;
   double heading = 0;
   double muscle_work = 0;
+  std::string fall;  // the first fall's diagnosis (sim/health), "" while upright enough
 
   Impl(const ModelParams& m, const SimulationSettings& s) : model(m), settings(s) {}
 
@@ -90,7 +91,7 @@ struct Simulation::Impl {
   }
   void Build();
   void Place();
-  void CheckHealth() const;
+  void CheckHealth();
 };
 
 }  // namespace salamander

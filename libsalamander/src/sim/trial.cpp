@@ -273,6 +273,11 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
       r.diagnosis = e.what();
       break;
     }
+    if (!sim.fall().empty()) {
+      r.status = "fell";
+      r.diagnosis = sim.fall();
+      break;
+    }
     if (sim.tick() % period == 0) record();
     if (sim.tick() == snapshot_tick) {
       std::ostringstream out(std::ios::binary);

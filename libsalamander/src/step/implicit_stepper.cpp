@@ -59,7 +59,7 @@ void ContactLawForce(const ContactLaw& law, double mu, double depth0, double h, 
 
 }  // namespace
 
-ImplicitStepper::ImplicitStepper(const MultibodySystem& system, std::vector<SphereContact> contacts,
+ImplicitStepper::ImplicitStepper(const MultibodySystem& system, std::vector<PointContact> contacts,
                                  ContactLaw law, const JointForceModel* joints, ImplicitSettings settings)
     : system_(system),
       matter_(system.getMatterSubsystem()),
@@ -173,16 +173,18 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
   active_.clear();
   for (size_t c = 0; c < contacts_.size(); ++c) {
     force_[c] = Vec3(0);
-    const SphereContact& sc = contacts_[c];
+    const PointContact& sc = contacts_[c];
     const MobilizedBody& b = matter_.getMobilizedBody(sc.body);
-    const Vec3 p = b.findStationLocationInGround(s, sc.centre);
-    const double depth0 = sc.radius - p[2];
-    const double vz0 = b.findStationVelocityInGround(s, sc.centre)[2];
+    Vec3 point;
+    const double depth0 = sc.shape.Lowest(b.getBodyTransform(s), &point);
+    // The lowest point's material velocity (for a sphere, its centre's vertical velocity).
+    const double vz0 = sc.shape.kind == ContactShape::Kind::kSphere
+                           ? b.findStationVelocityInGround(s, sc.shape.centre)[2]
+                           : b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, point))[2];
     if (std::max(depth0, depth0 - 2 * h * vz0) <= 0) continue;
     Active ac;
     ac.index = c;
     ac.depth0 = depth0;
-    const Vec3 point = p - Vec3(0, 0, sc.radius);
     if (kin_) {
       kin_->StationJacobian(sc.body, point, &ac.columns);
     } else {

@@ -10,7 +10,7 @@
 //
 // then sets q1 = q0 + h N(q0) u1 (quaternions renormalised). f_explicit is whatever the
 // system's own force subsystem applies (gravity, water, test forces); the stiff terms are given
-// to the stepper instead: the contact spheres with their Hunt-Crossley normal force and
+// to the stepper instead: the contact shapes (spheres, end rims) with their Hunt-Crossley normal force and
 // regularised Coulomb friction (the model's own laws and parameters), and the joint forces
 // (muscle pairs, stops, springs) through JointForceModel. Bias forces C are held at the
 // sub-step's start velocity (DESIGN 13.4).
@@ -26,17 +26,17 @@
 #include <utility>
 #include <vector>
 
+#include "step/contact_shape.hpp"
 #include "step/tree_kinematics.hpp"
 
 namespace salamander::step {
 
-/// A contact sphere fixed on a body, touching the ground plane z = 0.
-struct SphereContact {
+/// A contact shape fixed on a body (a sphere or an end rim), touching the ground plane z = 0.
+struct PointContact {
   std::string name;
   SimTK::MobilizedBodyIndex body;
-  SimTK::Vec3 centre;  ///< sphere centre in the body frame, m
-  double radius = 0;   ///< m
-  double mu = 0;       ///< Coulomb friction coefficient
+  ContactShape shape;
+  double mu = 0;  ///< Coulomb friction coefficient
 };
 
 /// The ground's contact law (DESIGN 6): F_n = k d^1.5 (1 - 1.5 c v_z) (>= 0) with d the
@@ -77,7 +77,7 @@ struct ImplicitStats {
 
 class ImplicitStepper {
  public:
-  ImplicitStepper(const SimTK::MultibodySystem& system, std::vector<SphereContact> contacts,
+  ImplicitStepper(const SimTK::MultibodySystem& system, std::vector<PointContact> contacts,
                   ContactLaw law, const JointForceModel* joints, ImplicitSettings settings = {});
 
   /// Advances `s` by `dt` in `substeps` equal sub-steps. On return `s` is realized to Velocity.
@@ -95,7 +95,7 @@ class ImplicitStepper {
 
   const SimTK::MultibodySystem& system_;
   const SimTK::SimbodyMatterSubsystem& matter_;
-  std::vector<SphereContact> contacts_;
+  std::vector<PointContact> contacts_;
   ContactLaw law_;
   const JointForceModel* joints_;
   ImplicitSettings settings_;
