@@ -113,6 +113,22 @@ TEST(Faults, FoldedLegsLeaveTheBodyOnItsBelly) {
   // (a fraction of a millimetre), not sunk through it.
   EXPECT_LT(last.lowest_body_z_m, 0.0);
   EXPECT_GT(last.lowest_body_z_m, -1e-3);
+  // The ground carries the body at rest: feet and body contact forces sum to its weight, and the
+  // log says which segments touch and for how long.
+  ASSERT_EQ(last.body_contact_force_N.size(), 15u);
+  double total = 0;
+  for (double f : last.body_contact_force_N) total += f;
+  for (double f : last.foot_force_N) total += f;
+  const double weight = o.result.foot_down_threshold_N / m.foot_down_threshold_bw;
+  EXPECT_NEAR(total / weight, 1.0, 0.02) << "ground forces " << total << " N, weight " << weight << " N";
+  bool trunk_touching = false;
+  for (size_t i = 2; i <= 6; ++i) trunk_touching = trunk_touching || last.body_touching[i] != 0;
+  EXPECT_TRUE(trunk_touching);
+  ASSERT_TRUE(o.result.has_metrics);
+  std::printf("belly: body contact fraction head %.3f neck %.3f trunk %.3f\n", o.result.metrics.body_contact_fraction[0],
+              o.result.metrics.body_contact_fraction[1], o.result.metrics.body_contact_fraction[2]);
+  // The window is the whole second; the trunk lands within its first 0.2 s and stays down.
+  EXPECT_GT(o.result.metrics.body_contact_fraction[2], 0.8);
 }
 
 TEST(Faults, AbsurdGroundStiffnessDiverges) {

@@ -76,6 +76,12 @@ void HashSample(const Sample& x, Hasher* h) {
   h->All(x.activation);
   h->D(x.muscle_work_J);
   h->D(x.kinetic_energy_J);
+  h->All(x.body_contact_force_N);
+  for (uint8_t t : x.body_touching) h->I(t);
+  h->All(x.immersion);
+  h->D(x.gait_period_s);
+  h->D(x.drive);
+  h->D(x.drive_threshold);
 }
 
 // A deterministic activation pattern that moves every muscle: a 2 Hz burst per muscle with a

@@ -53,7 +53,8 @@ fs::path OutFile(const std::string& suffix = ".lcmlog") {
   return OutDir() / (std::string(info->test_suite_name()) + "." + info->name() + suffix);
 }
 
-// A whole synthetic trial: record, kSamples samples (4 events each), end = 2 + 4 kSamples events.
+// A whole synthetic trial: record, kSamples samples (5 events each: body, activation, feet,
+// extra, controller), end = 2 + 5 kSamples events.
 std::string TrialBytes() {
   const fs::path path = OutFile(".trial.lcmlog");  // one per test: ctest runs them in parallel
   {
@@ -71,7 +72,7 @@ std::string TrialBytes() {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
-constexpr int64_t kTrialEvents = 2 + 4 * kSamples;
+constexpr int64_t kTrialEvents = 2 + 5 * kSamples;
 
 // Removes the file first: ext4 flushes a file truncated to 0 and rewritten on close (its
 // auto_da_alloc heuristic), which made each rewrite cost milliseconds.
@@ -210,23 +211,23 @@ TEST(LogFraming, EveryTruncationIsCutShortAfterTheLastWholeEvent) {
   // One message spelled out: cut 3 bytes into the header of the last event.
   Write(p, whole.substr(0, ev.back().start + 3));
   EXPECT_EQ(CheckLogFraming(p.string()).message,
-            "log '" + p.string() + "' is cut short after event 20: event 21 at byte offset " +
+            "log '" + p.string() + "' is cut short after event 25: event 26 at byte offset " +
                 std::to_string(ev.back().start) +
                 " is incomplete (the file ends after 3 bytes, inside its 28-byte header); read up "
-                "to event 20");
+                "to event 25");
 }
 
 TEST(LogFraming, CutShortLogKeepsItsSamples) {
   const std::string whole = TrialBytes();
   const std::vector<Event> ev = Events(whole);
   const fs::path p = OutFile();
-  // Into the data of the last sample's FOOT_CONTACT (events: record, 4 per sample, end).
-  const Event& foot = ev[1 + 4 * (kSamples - 1) + 2];
+  // Into the data of the last sample's FOOT_CONTACT (events: record, 5 per sample, end).
+  const Event& foot = ev[1 + 5 * (kSamples - 1) + 2];
   ASSERT_EQ(foot.channel, "SAL_FOOT_CONTACT");
   Write(p, whole.substr(0, foot.data() + 10));
   const auto c = ReadLog(p.string());
   EXPECT_EQ(c.framing.verdict, LogVerdict::kCutShort);
-  EXPECT_EQ(c.framing.complete_events, 1 + 4 * (kSamples - 1) + 2);
+  EXPECT_EQ(c.framing.complete_events, 1 + 5 * (kSamples - 1) + 2);
   ASSERT_EQ(c.samples.size(), static_cast<size_t>(kSamples));
   EXPECT_TRUE(c.has_record);
   EXPECT_EQ(c.end_status, "");
@@ -317,7 +318,7 @@ TEST(LogFraming, TrailingBytes) {
   }
   // A partial event number that cannot be this event's number is corrupt.
   ExpectCorrupt(whole + std::string("\xED\xA1\xDA\x01\x00\x07", 6), end + 4, kTrialEvents,
-                "event number starts 0x0007 (the file ends after 2 of its 8 bytes), expected 22 "
+                "event number starts 0x0007 (the file ends after 2 of its 8 bytes), expected 27 "
                 "(events are numbered 0, 1, 2, ... in file order)");
 }
 
@@ -337,14 +338,17 @@ TEST(LogFraming, CorruptCountInsideAMessageIsAnErrorNotAnAllocation) {
       {1, 8 + 16, 0x7FFFFFFFu, "body_state_t"},
       {1, 8 + 16, 0xFFFFFFFFu, "body_state_t"},        // -1
       {2, 8 + 8, 0x0FFFFFFFu, "muscle_activation_t"},  // num_muscles
-      {4, 8 + 8, 0x7FFFFFFFu, "controller_state_t"},   // num_values
-      {4, 8 + 12, 0u, "controller_state_t"},           // first name: length 0
+      {4, 8 + 8, 0x7FFFFFFFu, "sample_extra_t"},       // num_segments
+      {4, 8 + 8, 0x00FFFFFFu, "sample_extra_t"},
+      {5, 8 + 8, 0x7FFFFFFFu, "controller_state_t"},   // num_values
+      {5, 8 + 12, 0u, "controller_state_t"},           // first name: length 0
       {0, 8 + 8, 0x7FFFFFF0u, "trial_record_t"},       // config_text length
       {ev.size() - 1, 8 + 16, 0xFFFFFFFFu, "trial_end_t"},  // status length -1
   };
   ASSERT_EQ(ev[1].channel, "SAL_BODY_STATE");
   ASSERT_EQ(ev[2].channel, "SAL_MUSCLE_ACTIVATION");
-  ASSERT_EQ(ev[4].channel, "SAL_CONTROLLER_STATE");
+  ASSERT_EQ(ev[4].channel, "SAL_SAMPLE_EXTRA");
+  ASSERT_EQ(ev[5].channel, "SAL_CONTROLLER_STATE");
   ASSERT_EQ(ev[0].channel, "SAL_TRIAL_RECORD");
   ASSERT_EQ(ev.back().channel, "SAL_TRIAL_END");
   for (const Case& c : cases) {

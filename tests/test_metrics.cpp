@@ -671,6 +671,46 @@ TEST(Metrics, BadOptionsThrow) {
   EXPECT_THROW(ComputeMetrics(s, o), std::invalid_argument);
 }
 
+TEST(Metrics, BodyContactFractionPerPartInTheWindow) {
+  std::vector<Sample> s = MakeWalk();
+  const MetricsOptions o = WalkOptions();
+  // Not recorded (a log written before 0.2): NaN, and null in the JSON.
+  Metrics m = ComputeMetrics(s, o);
+  for (double f : m.body_contact_fraction) EXPECT_TRUE(std::isnan(f));
+  for (Sample& x : s) x.body_touching.assign(15, 0);
+  m = ComputeMetrics(s, o);
+  for (double f : m.body_contact_fraction) EXPECT_EQ(f, 0.0);
+  // The head touches in every 4th window sample, trunk3 in every 2nd and trunk1 in every 4th
+  // (offset by one: the trunk counts a sample once whichever of its segments touches); the tail
+  // does not count.
+  const size_t b = static_cast<size_t>(std::lround(m.window_start_s / (s[1].time_s - s[0].time_s)));
+  size_t head = 0, trunk = 0, count = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    s[i].body_touching[10] = 1;  // tail
+    if (s[i].time_s < m.window_start_s - 1e-9 || s[i].time_s >= m.window_end_s - 1e-9) continue;
+    ++count;
+    const size_t k = i - b;
+    if (k % 4 == 0) s[i].body_touching[0] = 1, ++head;
+    if (k % 2 == 0) s[i].body_touching[5] = 1;
+    if (k % 4 == 1) s[i].body_touching[3] = 1;
+    if (k % 2 == 0 || k % 4 == 1) ++trunk;
+  }
+  m = ComputeMetrics(s, o);
+  ASSERT_GT(count, 100u);
+  EXPECT_DOUBLE_EQ(m.body_contact_fraction[0], static_cast<double>(head) / static_cast<double>(count));
+  EXPECT_EQ(m.body_contact_fraction[1], 0.0);
+  EXPECT_DOUBLE_EQ(m.body_contact_fraction[2], static_cast<double>(trunk) / static_cast<double>(count));
+  EXPECT_NEAR(m.body_contact_fraction[2], 0.75, 0.01);
+  const std::string json = MetricsToJson(m, 5.0, "ok", 1.0);
+  EXPECT_NE(json.find("\"body_contact_fraction\": {\"head\": 0.2"), std::string::npos) << json;
+  // In water there is no ground: null.
+  MetricsOptions water = o;
+  water.on_ground = false;
+  m = ComputeMetrics(s, water);
+  for (double f : m.body_contact_fraction) EXPECT_TRUE(std::isnan(f));
+  EXPECT_EQ(JsonField(MetricsToJson(m, 5.0, "ok", 1.0), "body_contact_fraction"), "null");
+}
+
 // --- (8) JSON ----------------------------------------------------------------------------
 
 TEST(Metrics, JsonHasTheStableKeysAndIsValid) {
@@ -682,7 +722,7 @@ TEST(Metrics, JsonHasTheStableKeysAndIsValid) {
       "status",           "sim_time_s",     "distance_m",       "speed_m_s",
       "speed_bl_s",       "heading_change_deg", "duty_factor",  "support_fraction",
       "stance_s",         "swing_s",        "stance_durations_s", "swing_durations_s",
-      "stance_starts_s",  "swing_starts_s",
+      "stance_starts_s",  "swing_starts_s", "body_contact_fraction",
       "upright",          "forward",        "cost_of_transport", "muscle_work_J",
       "real_time_factor", "window_start_s", "window_end_s"};
   EXPECT_EQ(keys, expected);
@@ -715,7 +755,8 @@ TEST(Metrics, JsonWritesNonFiniteAsNullAndEscapes) {
                                          "failed: \"nan\"\\ at\n\tstep\x01", 1.0);
   std::vector<std::string> keys;
   ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
-  EXPECT_EQ(keys.size(), 21u);
+  EXPECT_EQ(keys.size(), 22u);
+  EXPECT_EQ(JsonField(json, "body_contact_fraction"), "null");  // not recorded
   for (const char* k : {"sim_time_s", "distance_m", "speed_m_s", "speed_bl_s",
                         "heading_change_deg", "cost_of_transport", "muscle_work_J"}) {
     EXPECT_EQ(JsonField(json, k), "null") << k;

@@ -70,6 +70,14 @@ Sample MakeSample(int i) {
     s.foot_down[f] = (i + f) % 3 == 0 ? 1 : 0;
   }
   for (int m = 0; m < kMuscles; ++m) s.activation.push_back(V(i, 14, m, 0));
+  for (int k = 0; k < 15; ++k) {
+    s.body_contact_force_N.push_back(V(i, 16, k, 0));
+    s.body_touching.push_back((i + k) % 4 == 0 ? 1 : 0);
+    s.immersion.push_back(V(i, 17, k, 0));
+  }
+  s.gait_period_s = V(i, 18, 0, 0);
+  s.drive = V(i, 19, 0, 0);
+  s.drive_threshold = V(i, 20, 0, 0);
   return s;
 }
 
@@ -161,6 +169,12 @@ void ExpectSameSample(const Sample& a, const Sample& b) {
   ExpectSameRange(a.activation, b.activation, "activation");
   EXPECT_SAME(a.muscle_work_J, b.muscle_work_J);
   EXPECT_SAME(a.kinetic_energy_J, b.kinetic_energy_J);
+  ExpectSameRange(a.body_contact_force_N, b.body_contact_force_N, "body_contact_force_N");
+  EXPECT_EQ(a.body_touching, b.body_touching);
+  ExpectSameRange(a.immersion, b.immersion, "immersion");
+  EXPECT_SAME(a.gait_period_s, b.gait_period_s);
+  EXPECT_SAME(a.drive, b.drive);
+  EXPECT_SAME(a.drive_threshold, b.drive_threshold);
 }
 
 void ExpectSameRecord(const TrialRecord& a, const TrialRecord& b) {
@@ -219,8 +233,42 @@ TEST(Telemetry, LogRoundTripIsExact) {
   ExpectStandardTrial(log);
   const std::map<std::string, size_t> counts = {
       {"SAL_TRIAL_RECORD", 1}, {"SAL_BODY_STATE", kSamples}, {"SAL_MUSCLE_ACTIVATION", kSamples},
-      {"SAL_FOOT_CONTACT", kSamples}, {"SAL_CONTROLLER_STATE", kSamples}, {"SAL_TRIAL_END", 1}};
+      {"SAL_FOOT_CONTACT", kSamples}, {"SAL_SAMPLE_EXTRA", kSamples}, {"SAL_CONTROLLER_STATE", kSamples},
+      {"SAL_TRIAL_END", 1}};
   EXPECT_EQ(log.channel_counts, counts);
+}
+
+TEST(Telemetry, LogWithoutSampleExtraReadsAsOneWrittenBefore02) {
+  // A 0.1 log has no SAMPLE_EXTRA: make one by copying a log without those events.
+  const fs::path whole = OutFile(".whole.lcmlog"), old = OutFile();
+  {
+    TelemetryWriter w("", whole.string(), "SAL_");
+    WriteTrial(w);
+  }
+  {
+    lcm::LogFile in(whole.string(), "r"), out(old.string(), "w");
+    ASSERT_TRUE(in.good() && out.good());
+    while (const lcm::LogEvent* ev = in.readNextEvent()) {
+      if (ev->channel == "SAL_SAMPLE_EXTRA") continue;
+      lcm::LogEvent copy = *ev;
+      ASSERT_EQ(out.writeEvent(&copy), 0);
+    }
+  }
+  const auto log = ReadLog(old.string());
+  EXPECT_EQ(log.channel_counts.count("SAL_SAMPLE_EXTRA"), 0u);
+  ASSERT_EQ(log.samples.size(), static_cast<size_t>(kSamples));
+  for (int i = 0; i < kSamples; ++i) {
+    const Sample& s = log.samples[static_cast<size_t>(i)];
+    EXPECT_TRUE(s.body_contact_force_N.empty() && s.body_touching.empty() && s.immersion.empty());
+    EXPECT_EQ(s.gait_period_s, 0.0);
+    // Everything else as written.
+    Sample expected = MakeSample(i);
+    expected.body_contact_force_N.clear();
+    expected.body_touching.clear();
+    expected.immersion.clear();
+    expected.gait_period_s = expected.drive = expected.drive_threshold = 0;
+    ExpectSameSample(s, expected);
+  }
 }
 
 TEST(Telemetry, SpecialDoublesSurviveBitForBit) {

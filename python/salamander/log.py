@@ -2,8 +2,8 @@
 
 A log is an LCM event log written by ``salamander::TelemetryWriter`` (``--log`` path) or
 recorded by ``lcm-logger`` from a live stream. Each sample is the set of messages
-``<prefix>BODY_STATE``, ``MUSCLE_ACTIVATION``, ``FOOT_CONTACT`` and ``CONTROLLER_STATE``
-sharing one ``utime`` (simulated microseconds); ``TRIAL_RECORD`` and ``TRIAL_END`` are sent
+``<prefix>BODY_STATE``, ``MUSCLE_ACTIVATION``, ``FOOT_CONTACT``, ``SAMPLE_EXTRA`` (since 0.2)
+and ``CONTROLLER_STATE`` sharing one ``utime`` (simulated microseconds); ``TRIAL_RECORD`` and ``TRIAL_END`` are sent
 once. Values are the doubles the simulator wrote, bit for bit, so metrics computed from
 the arrays equal those of the live recorder.
 
@@ -42,6 +42,7 @@ from .body_state_t import body_state_t
 from .controller_state_t import controller_state_t
 from .foot_contact_t import foot_contact_t
 from .muscle_activation_t import muscle_activation_t
+from .sample_extra_t import sample_extra_t
 from .trial_end_t import trial_end_t
 from .trial_record_t import trial_record_t
 
@@ -59,6 +60,7 @@ CHANNELS = {
     "BODY_STATE": body_state_t,
     "MUSCLE_ACTIVATION": muscle_activation_t,
     "FOOT_CONTACT": foot_contact_t,
+    "SAMPLE_EXTRA": sample_extra_t,
     "CONTROLLER_STATE": controller_state_t,
     "TRIAL_RECORD": trial_record_t,
     "TRIAL_END": trial_end_t,
@@ -86,6 +88,9 @@ class TelemetryLog:
     lowest_body_z_m (N,), muscle_work_J (N,), kinetic_energy_J (N,), foot_down (N,4) bool,
     foot_force_N (N,4), foot_position_m (N,4,3), activation (N,M),
     controller_names (list of K), controller_values (N,K).
+    Since 0.2 (SAMPLE_EXTRA): body_contact_force_N (N,A) and body_touching (N,A) bool per axial
+    segment head..tail0, immersion (N,A), gait_period_s (N,) (0: not reported), drive (N,),
+    drive_threshold (N,) (0: none); a log written before 0.2 has A = 0 and NaN scalars.
     A sample whose message of some channel is missing (lossy live stream) has NaN there.
 
     Trial record (None/empty if the log has no TRIAL_RECORD; see has_record): config_text,
@@ -380,7 +385,7 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
     out.reader = backend
     channels = {prefix + suffix: (suffix, cls) for suffix, cls in CHANNELS.items()}
 
-    body, act, foot, ctrl = [], [], [], []
+    body, act, foot, extra, ctrl = [], [], [], [], []
     utimes = []
     index_of = {}  # utime -> latest sample index with that utime
 
@@ -388,7 +393,7 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
         i = index_of.get(utime)
         if i is not None and not (is_body and body[i] is not None):
             return i
-        for column in (body, act, foot, ctrl):
+        for column in (body, act, foot, extra, ctrl):
             column.append(None)
         utimes.append(utime)
         index_of[utime] = len(utimes) - 1
@@ -410,6 +415,8 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
             act[sample_for(msg.utime, False)] = msg
         elif suffix == "FOOT_CONTACT":
             foot[sample_for(msg.utime, False)] = msg
+        elif suffix == "SAMPLE_EXTRA":
+            extra[sample_for(msg.utime, False)] = msg
         elif suffix == "CONTROLLER_STATE":
             ctrl[sample_for(msg.utime, False)] = msg
         elif suffix == "TRIAL_RECORD":
@@ -433,6 +440,7 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
     body = [body[i] for i in order]
     act = [act[i] for i in order]
     foot = [foot[i] for i in order]
+    extra = [extra[i] for i in order]
     ctrl = [ctrl[i] for i in order]
     out.utime = np.array([utimes[i] for i in order], dtype=np.int64)
 
@@ -458,6 +466,13 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
                             for m in foot], (4,), bool, False, "down")
     out.foot_force_N = field(foot, "normal_force_N", (4,))
     out.foot_position_m = field(foot, "position_m", (4, 3))
+    out.body_contact_force_N = field(extra, "body_contact_force_N", (0,))
+    out.body_touching = _stack([None if m is None else np.array(list(m.body_touching), dtype=bool)
+                                for m in extra], (0,), bool, False, "body_touching")
+    out.immersion = field(extra, "immersion", (0,))
+    out.gait_period_s = field(extra, "gait_period_s")
+    out.drive = field(extra, "drive")
+    out.drive_threshold = field(extra, "drive_threshold")
 
     names = []
     for m in ctrl:

@@ -56,6 +56,14 @@ def check(log, n=N, end=True):
     expect_equal("foot_down", log.foot_down,
                  np.array([[(i + f) % 3 == 0 for f in range(4)] for i in ii], dtype=bool))
     expect_equal("activation", log.activation, [[V(i, 14, m, 0) for m in range(M)] for i in ii])
+    expect_equal("body_contact_force_N", log.body_contact_force_N,
+                 [[V(i, 16, k, 0) for k in range(15)] for i in ii])
+    expect_equal("body_touching", log.body_touching,
+                 np.array([[(i + k) % 4 == 0 for k in range(15)] for i in ii], dtype=bool))
+    expect_equal("immersion", log.immersion, [[V(i, 17, k, 0) for k in range(15)] for i in ii])
+    expect_equal("gait_period_s", log.gait_period_s, [V(i, 18, 0, 0) for i in ii])
+    expect_equal("drive", log.drive, [V(i, 19, 0, 0) for i in ii])
+    expect_equal("drive_threshold", log.drive_threshold, [V(i, 20, 0, 0) for i in ii])
     assert log.controller_names == ["phase_%d_rad" % k for k in range(K)], log.controller_names
     expect_equal("controller_values", log.controller_values,
                  [[V(i, 15, k, 0) for k in range(K)] for i in ii])
@@ -98,8 +106,8 @@ def main():
 
     import salamander
     import salamander.log
-    for t in ("body_state_t", "muscle_activation_t", "foot_contact_t", "controller_state_t",
-              "trial_record_t", "trial_end_t"):
+    for t in ("body_state_t", "muscle_activation_t", "foot_contact_t", "sample_extra_t",
+              "controller_state_t", "trial_record_t", "trial_end_t"):
         assert hasattr(salamander, t), "salamander.%s missing" % t
     assert salamander.log.__file__.startswith(os.path.dirname(salamander.__file__))
 
@@ -108,7 +116,8 @@ def main():
     # In the venv the default reader is the wheel's lcm.EventLog, not the built-in fallback.
     assert log.reader == "lcm", "salamander.log.read used the %r reader, not lcm" % log.reader
     expected_counts = {"SAL_TRIAL_RECORD": 1, "SAL_BODY_STATE": N, "SAL_MUSCLE_ACTIVATION": N,
-                       "SAL_FOOT_CONTACT": N, "SAL_CONTROLLER_STATE": N, "SAL_TRIAL_END": 1}
+                       "SAL_FOOT_CONTACT": N, "SAL_SAMPLE_EXTRA": N, "SAL_CONTROLLER_STATE": N,
+                       "SAL_TRIAL_END": 1}
     assert log.channel_counts == expected_counts, log.channel_counts
 
     # Both event readers (the lcm module and the built-in one) give the same arrays.
@@ -117,7 +126,7 @@ def main():
         assert other.reader == backend, (other.reader, backend)
         check(other)
         for name in ("segment_position_m", "joint_angle_rad", "activation", "foot_down",
-                     "controller_values"):
+                     "body_contact_force_N", "body_touching", "gait_period_s", "controller_values"):
             expect_equal(backend + ":" + name, getattr(other, name), getattr(log, name))
 
     # Wrong prefix: nothing of ours, every channel still counted.

@@ -81,6 +81,9 @@ int Run(int argc, char** argv) {
                 m.duty_factor[2], m.duty_factor[3]);
     std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
                 m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
+    if (std::isfinite(m.body_contact_fraction[0]))
+      std::printf("body on ground head %.3f  neck %.3f  trunk %.3f (share of the window)\n", m.body_contact_fraction[0],
+                  m.body_contact_fraction[1], m.body_contact_fraction[2]);
     std::printf("complete phases in the window [%.3f, %.3f) s: count, mean (min-max) s\n", m.window_start_s,
                 m.window_end_s);
     for (int k = 0; k < salamander::kNumLimbs; ++k) {

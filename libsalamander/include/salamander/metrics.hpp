@@ -59,10 +59,17 @@ struct Metrics {
   std::array<std::vector<double>, 4> swing_durations_s;
   std::array<std::vector<double>, 4> stance_starts_s;
   std::array<std::vector<double>, 4> swing_starts_s;
+  /// Share of the window's samples in which the head, the neck and the trunk (any of trunk4..0)
+  /// touch the ground (Sample::body_touching), [0, 1]. NaN in water and for samples without
+  /// body contact (a log written before 0.2).
+  std::array<double, 3> body_contact_fraction{kNaN, kNaN, kNaN};
   double muscle_work_J = 0;    ///< muscle work over the whole trial (last - first cumulative), J
   double cost_of_transport = kNaN;  ///< muscle_work_J / (m g distance_m), dimensionless
   int num_cycles = 0;          ///< full cycles in the window; 0 when the window fell back
 };
+
+/// Names of Metrics::body_contact_fraction's parts, in order.
+inline constexpr std::array<const char*, 3> kBodyContactParts = {"head", "neck", "trunk"};
 
 /// Computes the metrics of a trial from its samples (in time order, uniformly spaced).
 /// @throws std::invalid_argument if samples is empty, times are not finite and strictly

@@ -36,6 +36,13 @@ struct Sample {
   std::vector<double> activation;         ///< muscle activations held over the last tick, [0, 1]
   double muscle_work_J = 0;               ///< cumulative positive mechanical work of the muscles, J
   double kinetic_energy_J = 0;            ///< kinetic energy of the whole body, J
+  // Added in 0.2 (LCM sample_extra_t). Empty vectors: not recorded (a log written before 0.2).
+  std::vector<double> body_contact_force_N;  ///< ground normal force per axial segment (head..tail0), N
+  std::vector<uint8_t> body_touching;        ///< body_contact_force_N > the foot-down threshold
+  std::vector<double> immersion;             ///< share of each axial segment under water, [0, 1]
+  double gait_period_s = 0;    ///< the controller's gait period now, s; 0 = not reported
+  double drive = 0;            ///< the controller's drive now; 0 = none reported
+  double drive_threshold = 0;  ///< its walk-to-swim drive threshold; 0 = none reported
 };
 
 }  // namespace salamander

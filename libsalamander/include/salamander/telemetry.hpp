@@ -7,9 +7,10 @@
 ///   <prefix>BODY_STATE         salamander::body_state_t        every sample
 ///   <prefix>MUSCLE_ACTIVATION  salamander::muscle_activation_t every sample
 ///   <prefix>FOOT_CONTACT       salamander::foot_contact_t      every sample
+///   <prefix>SAMPLE_EXTRA       salamander::sample_extra_t      every sample (since 0.2)
 ///   <prefix>CONTROLLER_STATE   salamander::controller_state_t  every sample
 ///   <prefix>TRIAL_END          salamander::trial_end_t         once, when the trial stops
-/// Every message carries utime = simulated microseconds; a sample's four messages share it.
+/// Every message carries utime = simulated microseconds; a sample's five messages share it.
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -34,6 +35,7 @@ inline constexpr const char* kChannelBodyState = "BODY_STATE";
 inline constexpr const char* kChannelMuscleActivation = "MUSCLE_ACTIVATION";
 inline constexpr const char* kChannelFootContact = "FOOT_CONTACT";
 inline constexpr const char* kChannelControllerState = "CONTROLLER_STATE";
+inline constexpr const char* kChannelSampleExtra = "SAMPLE_EXTRA";
 inline constexpr const char* kChannelTrialRecord = "TRIAL_RECORD";
 inline constexpr const char* kChannelTrialEnd = "TRIAL_END";
 inline constexpr const char* kDefaultChannelPrefix = "SAL_";
@@ -142,7 +144,8 @@ struct LogContents {
 /// Reads a log written by TelemetryWriter (or by lcm-logger from a live stream) back into
 /// samples: every double equals the one written. Sample::foot_down, foot_force_N,
 /// foot_position_m and activation come from the FOOT_CONTACT / MUSCLE_ACTIVATION messages of the
-/// same utime. Channels not starting with prefix are only counted. The file's framing is checked
+/// same utime, the body contact, immersion, gait period and drive from SAMPLE_EXTRA (left empty
+/// and 0 for a log written before 0.2, which has none). Channels not starting with prefix are only counted. The file's framing is checked
 /// first (CheckLogFraming): a log cut short (a killed writer's incomplete last event) is read up
 /// to its last whole event and says so in LogContents::framing; a corrupt one is an error.
 /// @throws TelemetryError naming the path if it cannot be opened, its framing is corrupt (names

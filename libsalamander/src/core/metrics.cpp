@@ -209,6 +209,21 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
       }
       const double c = static_cast<double>(count);
       for (int k = 0; k < kNumLimbs; ++k) m.duty_factor[k] = static_cast<double>(down[k]) / c;
+      // Body contact: head (segment 0), neck (1), trunk (2..6, any of them).
+      bool recorded = true;
+      std::array<size_t, 3> touching{};
+      for (size_t i = b; i < e && recorded; ++i) {
+        const std::vector<uint8_t>& t = samples[i].body_touching;
+        if (t.size() < 7) {
+          recorded = false;
+          break;
+        }
+        if (t[0]) ++touching[0];
+        if (t[1]) ++touching[1];
+        if (t[2] || t[3] || t[4] || t[5] || t[6]) ++touching[2];
+      }
+      if (recorded)
+        for (size_t p = 0; p < 3; ++p) m.body_contact_fraction[p] = static_cast<double>(touching[p]) / c;
       for (int n = 0; n <= 4; ++n) m.support_fraction[n] = static_cast<double>(support[n]) / c;
 
       // Stance/swing: runs that neither contain the first nor the last window sample (the
@@ -357,6 +372,20 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
       }
       out += ']';
     });
+  }
+  // Share of the window with head, neck, trunk on the ground; null in water or unrecorded.
+  Key(out, "body_contact_fraction");
+  if (m.has_gait && std::isfinite(m.body_contact_fraction[0])) {
+    out += '{';
+    for (size_t p = 0; p < kBodyContactParts.size(); ++p) {
+      if (p) out += ", ";
+      AppendString(out, kBodyContactParts[p]);
+      out += ": ";
+      AppendNumber(out, m.body_contact_fraction[p]);
+    }
+    out += '}';
+  } else {
+    out += "null";
   }
   Key(out, "upright");
   out += m.upright ? "true" : "false";

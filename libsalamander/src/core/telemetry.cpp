@@ -14,6 +14,7 @@
 #include "salamander/body_state_t.hpp"
 #include "salamander/controller_state_t.hpp"
 #include "salamander/foot_contact_t.hpp"
+#include "salamander/sample_extra_t.hpp"
 #include "salamander/muscle_activation_t.hpp"
 #include "salamander/trial_end_t.hpp"
 #include "salamander/trial_record_t.hpp"
@@ -197,6 +198,24 @@ void TelemetryWriter::WriteSample(const Sample& s, const std::vector<std::string
   }
   EmitMessage(kChannelFootContact, f);
 
+  sample_extra_t x;
+  x.utime = s.utime;
+  const size_t n_axial = s.body_contact_force_N.size();
+  if (s.body_touching.size() != n_axial || s.immersion.size() != n_axial) {
+    throw TelemetryError("telemetry: WriteSample got " + std::to_string(n_axial) + " body contact forces, " +
+                         std::to_string(s.body_touching.size()) + " touching flags and " +
+                         std::to_string(s.immersion.size()) + " immersion shares; expected one of each per axial segment");
+  }
+  x.num_segments = Count(n_axial, "axial segments");
+  x.body_contact_force_N = s.body_contact_force_N;
+  x.body_touching.reserve(n_axial);
+  for (uint8_t t : s.body_touching) x.body_touching.push_back(t ? 1 : 0);
+  x.immersion = s.immersion;
+  x.gait_period_s = s.gait_period_s;
+  x.drive = s.drive;
+  x.drive_threshold = s.drive_threshold;
+  EmitMessage(kChannelSampleExtra, x);
+
   controller_state_t c;
   c.utime = s.utime;
   c.num_values = Count(controller_values.size(), "controller values");
@@ -310,6 +329,11 @@ bool CountsFit(const muscle_activation_t*, CountWalk& w) {
   return w.ok();
 }
 bool CountsFit(const foot_contact_t*, CountWalk& w) { return w.ok(); }  // fixed size
+bool CountsFit(const sample_extra_t*, CountWalk& w) {
+  w.Skip(8);
+  w.Skip(w.Count(8 + 1 + 8) * (8 + 1 + 8));  // body_contact_force_N, body_touching, immersion
+  return w.ok();
+}
 bool CountsFit(const controller_state_t*, CountWalk& w) {
   w.Skip(8);
   const int64_t k = w.Count(5 + 8);  // a string of at least 5 bytes and a double each
@@ -368,6 +392,7 @@ LogContents ReadLog(const std::string& path, const std::string& prefix) {
   const std::string ch_act = prefix + kChannelMuscleActivation;
   const std::string ch_foot = prefix + kChannelFootContact;
   const std::string ch_ctrl = prefix + kChannelControllerState;
+  const std::string ch_extra = prefix + kChannelSampleExtra;
   const std::string ch_record = prefix + kChannelTrialRecord;
   const std::string ch_end = prefix + kChannelTrialEnd;
 
@@ -434,6 +459,16 @@ LogContents ReadLog(const std::string& path, const std::string& prefix) {
         s.foot_force_N[k] = m.normal_force_N[k];
         for (int d = 0; d < 3; ++d) s.foot_position_m[k][d] = m.position_m[k][d];
       }
+    } else if (ch == ch_extra) {
+      const auto m = Decode<sample_extra_t>(*ev, path);
+      Sample& s = samples[sample_for(m.utime, false)];
+      s.body_contact_force_N = m.body_contact_force_N;
+      s.body_touching.assign(m.body_touching.begin(), m.body_touching.end());
+      for (uint8_t& t : s.body_touching) t = t ? 1 : 0;
+      s.immersion = m.immersion;
+      s.gait_period_s = m.gait_period_s;
+      s.drive = m.drive;
+      s.drive_threshold = m.drive_threshold;
     } else if (ch == ch_ctrl) {
       const auto m = Decode<controller_state_t>(*ev, path);
       const size_t i = sample_for(m.utime, false);

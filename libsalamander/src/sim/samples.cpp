@@ -56,6 +56,17 @@ void Simulation::FillSample(Sample* out) const {
     x.foot_force_N[c.limb] = fn;
     x.foot_down[c.limb] = fn > threshold ? 1 : 0;
   }
+  // Body contact per axial segment (DESIGN 16): its contact points' normal forces, judged by
+  // the feet's threshold; immersion: the open water covers every segment, the ground none.
+  x.body_contact_force_N.assign(body::kNumAxialSegments, 0.0);
+  x.body_touching.assign(body::kNumAxialSegments, 0);
+  for (size_t ci = 0; ci < b.contacts.size(); ++ci) {
+    const int seg = b.contacts[ci].segment;
+    if (seg >= 0) x.body_contact_force_N[static_cast<size_t>(seg)] += m.FootNormalForce(s, ci);
+  }
+  for (size_t i = 0; i < body::kNumAxialSegments; ++i)
+    x.body_touching[i] = x.body_contact_force_N[i] > threshold ? 1 : 0;
+  x.immersion.assign(body::kNumAxialSegments, m.on_ground() ? 0.0 : 1.0);
   x.activation = m.activations;
   if (m.initialized) {
     const Vector& E = m.slots.Activations(s);

@@ -75,7 +75,8 @@ struct Simulation::Impl {
     }
     return state;
   }
-  /// Normal force of the ground on a foot (N), 0 off the ground or in water.
+  /// Normal force of the ground on contact point ci (a foot or a body rim), N; 0 off the
+  /// ground or in water.
   double FootNormalForce(const SimTK::State& s, size_t ci) const {
     // The implicit stepper reports the force it applied over the last sub-step.
     if (implicit) {

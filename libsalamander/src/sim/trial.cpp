@@ -82,6 +82,13 @@ std::string PackSamples(const std::vector<Sample>& samples) {
     PutVec(out, s.activation);
     Put(out, s.muscle_work_J);
     Put(out, s.kinetic_energy_J);
+    PutVec(out, s.body_contact_force_N);
+    Put<uint64_t>(out, s.body_touching.size());
+    for (uint8_t t : s.body_touching) Put(out, t);
+    PutVec(out, s.immersion);
+    Put(out, s.gait_period_s);
+    Put(out, s.drive);
+    Put(out, s.drive_threshold);
   }
   return out;
 }
@@ -113,12 +120,24 @@ std::vector<Sample> UnpackSamples(const std::string& in) {
     s.activation = GetVec(in, pos);
     s.muscle_work_J = Get<double>(in, pos);
     s.kinetic_energy_J = Get<double>(in, pos);
+    s.body_contact_force_N = GetVec(in, pos);
+    const uint64_t touching = Get<uint64_t>(in, pos);
+    if (touching > in.size()) throw std::runtime_error("snapshot samples corrupt");
+    s.body_touching.resize(touching);
+    for (uint8_t& t : s.body_touching) t = Get<uint8_t>(in, pos);
+    s.immersion = GetVec(in, pos);
+    s.gait_period_s = Get<double>(in, pos);
+    s.drive = Get<double>(in, pos);
+    s.drive_threshold = Get<double>(in, pos);
     out.push_back(std::move(s));
   }
   return out;
 }
 
-constexpr const char* kSnapshotMagic = "salamander-snapshot-1";
+// Format 2 (0.2): the samples carry the sample_extra_t fields. Format 1 (0.1) is refused by name.
+// 0.2 is unreleased: the format may still grow within it (DESIGN 17: one bump for 0.2).
+constexpr const char* kSnapshotMagic = "salamander-snapshot-2";
+constexpr const char* kSnapshotMagicV1 = "salamander-snapshot-1";
 
 double FrequencyOf(const std::vector<std::pair<std::string, double>>& tel) {
   for (const auto& kv : tel)
@@ -198,6 +217,10 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
   auto record = [&]() {
     r.samples.push_back(sim.CurrentSample());
     tel = controller.Telemetry();
+    // The gait period the metrics use: until plugin ABI 2 reports it, the controller's
+    // "frequency_Hz" telemetry value (0: not reported). Drive and its threshold wait for ABI 2.
+    const double f = FrequencyOf(tel);
+    r.samples.back().gait_period_s = f > 0 ? 1.0 / f : 0.0;
     if (telemetry_failed) return;
     try {
       for (auto* o : options.observers) o->OnSample(r.samples.back(), tel);
@@ -212,6 +235,10 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
     if (!in) throw std::runtime_error("cannot open snapshot '" + options.resume_path + "'");
     std::string magic(std::strlen(kSnapshotMagic), '\0');
     in.read(&magic[0], static_cast<std::streamsize>(magic.size()));
+    if (magic == kSnapshotMagicV1)
+      throw std::runtime_error("snapshot '" + options.resume_path + "' has format 1 (salamander 0.1); salamander " +
+                               std::string(LibraryVersion()) + " reads format 2: rerun the trial with --snapshot "
+                               "to make a new one");
     if (magic != kSnapshotMagic)
       throw std::runtime_error("'" + options.resume_path + "' is not a salamander snapshot");
     const std::string hash = GetBlock(in, options.resume_path);
