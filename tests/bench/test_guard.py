@@ -108,7 +108,7 @@ def test_hashing():
         check(False, "a --print-config without a model block is refused")
     except guard.GuardInputError:
         check(True, "a --print-config without a model block is refused")
-    check(guard.scrub("error in /work/x/config/trials/walking.yaml:3: bad") == "error in walking.yaml:3: bad",
+    check(guard.scrub("error in /home/someone/src/config/trials/walking.yaml:3: bad") == "error in walking.yaml:3: bad",
           "stored stderr keeps no machine path")
 
 
