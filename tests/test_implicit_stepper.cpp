@@ -270,12 +270,13 @@ TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
   State& s = b.s;
   MobilizedBody::Free& ball = b.ball;
   const double r = b.r;
-  // Deep in the ground with an absurd stiffness: no Newton solve converges.
+  // Deep in the ground with an absurd stiffness and two Newton iterations allowed: no sub-step
+  // converges, however short (the force law changes by 1e25 N over a micrometre).
   ball.setQToFitTranslation(s, Vec3(0, 0, r - 1e-3));
   ball.setUToFitLinearVelocity(s, Vec3(0.3, 0, -1));
   const ContactLaw absurd{1e30, 3.0, 0.01};
   salamander::step::ImplicitSettings settings;
-  settings.max_newton_iterations = 8;
+  settings.max_newton_iterations = 2;
   ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), ContactShape::Sphere(Vec3(0), r), 1.0}}, absurd, nullptr,
                           settings);
   try {

@@ -1,5 +1,6 @@
 #include "step/implicit_stepper.hpp"
 
+
 #include <memory>
 #include <utility>
 
@@ -68,7 +69,15 @@ ImplicitStepper::ImplicitStepper(const MultibodySystem& system, std::vector<Poin
       joints_(joints),
       settings_(settings),
       force_(contacts_.size(), Vec3(0)),
-      own_kinematics_(TreeKinematics::Supports(matter_)) {}
+      own_kinematics_(TreeKinematics::Supports(matter_)) {
+  for (const PointContact& c : contacts_) {
+    const auto it = std::find(slot_body_.begin(), slot_body_.end(), c.body);
+    slot_of_contact_.push_back(static_cast<int>(it - slot_body_.begin()));
+    if (it == slot_body_.end()) slot_body_.push_back(c.body);
+  }
+  slot_X_.resize(slot_body_.size());
+  slot_V_.resize(slot_body_.size());
+}
 
 void ImplicitStepper::Advance(State& s, double dt, int substeps) {
   const double h = dt / substeps;
@@ -106,9 +115,11 @@ void ImplicitStepper::Advance(State& s, double dt, int substeps) {
 
 namespace {
 
-// In-place LU with partial pivoting of the n x n row-major matrix A; solves A x = b into b.
-// False if singular. (Small dense systems: n is the tree's mobility count, ~33.)
-bool LuSolve(int n, double* A, double* b) {
+// In-place LU with partial pivoting of the n x n row-major matrix A (the row swaps in piv).
+// False if singular. Small dense systems (n is the tree's mobility count, ~40): at this size
+// this plain loop, vectorised by the compiler, took fewer instructions than Eigen's
+// PartialPivLU (measured with callgrind on walking, 2026-12-22).
+bool LuFactor(int n, double* A, int* piv) {
   for (int k = 0; k < n; ++k) {
     int p = k;
     double best = std::abs(A[k * n + k]);
@@ -118,26 +129,37 @@ bool LuSolve(int n, double* A, double* b) {
         p = i;
       }
     if (!(best > 0)) return false;
-    if (p != k) {
+    piv[k] = p;
+    if (p != k)
       for (int j = 0; j < n; ++j) std::swap(A[k * n + j], A[p * n + j]);
-      std::swap(b[k], b[p]);
-    }
     const double inv = 1 / A[k * n + k];
     for (int i = k + 1; i < n; ++i) {
-      const double f = A[i * n + k] * inv;
-      if (f == 0) continue;
       double* ri = A + i * n;
+      const double f = ri[k] * inv;
+      ri[k] = f;
+      if (f == 0) continue;
       const double* rk = A + k * n;
       for (int j = k + 1; j < n; ++j) ri[j] -= f * rk[j];
-      b[i] -= f * b[k];
     }
+  }
+  return true;
+}
+
+// Solves A x = b into b with LuFactor's result.
+void LuSolve(int n, const double* LU, const int* piv, double* b) {
+  // The row swaps first, all of them (the factors' rows were swapped whole), then L y = P b.
+  for (int k = 0; k < n; ++k)
+    if (piv[k] != k) std::swap(b[k], b[piv[k]]);
+  for (int k = 0; k < n; ++k) {
+    const double bk = b[k];
+    if (bk != 0)
+      for (int i = k + 1; i < n; ++i) b[i] -= LU[i * n + k] * bk;
   }
   for (int i = n - 1; i >= 0; --i) {
     double x = b[i];
-    for (int j = i + 1; j < n; ++j) x -= A[i * n + j] * b[j];
-    b[i] = x / A[i * n + i];
+    for (int j = i + 1; j < n; ++j) x -= LU[i * n + j] * b[j];
+    b[i] = x / LU[i * n + i];
   }
-  return true;
 }
 
 }  // namespace
@@ -161,7 +183,9 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) M_[i * n + j] = Ms(i, j);
   }
-  std::vector<double> a(n), u0(n), scale(n);
+  const size_t un = static_cast<size_t>(n);
+  for (auto* v : {&a_, &u0_, &scale_, &fj_, &Kj_, &Dj_, &R_, &du_, &u_, &trial_}) v->resize(un);
+  std::vector<double>&a = a_, &u0 = u0_, &scale = scale_;
   for (int i = 0; i < n; ++i) {
     a[i] = -residual_[i];
     u0[i] = s.getU()[i];
@@ -170,38 +194,51 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
 
   // Contacts that may touch during this sub-step, with their Jacobians at the sphere's lowest
   // point (nonzero columns only).
-  active_.clear();
+  for (size_t k = 0; k < slot_body_.size(); ++k) {
+    const MobilizedBody& b = matter_.getMobilizedBody(slot_body_[k]);
+    slot_X_[k] = b.getBodyTransform(s);
+    slot_V_[k] = b.getBodyVelocity(s);
+  }
+  n_active_ = 0;
   for (size_t c = 0; c < contacts_.size(); ++c) {
     force_[c] = Vec3(0);
     const PointContact& sc = contacts_[c];
-    const MobilizedBody& b = matter_.getMobilizedBody(sc.body);
+    const int slot = slot_of_contact_[c];
+    const Transform& X = slot_X_[slot];
+    const SpatialVec& V = slot_V_[slot];
     Vec3 point;
-    const double depth0 = sc.shape.Lowest(b.getBodyTransform(s), &point);
-    // The lowest point's material velocity (for a sphere, its centre's vertical velocity).
-    const double vz0 = sc.shape.kind == ContactShape::Kind::kSphere
-                           ? b.findStationVelocityInGround(s, sc.shape.centre)[2]
-                           : b.findStationVelocityInGround(s, b.findStationAtGroundPoint(s, point))[2];
+    const double depth0 = sc.shape.Lowest(X, &point);
+    // The lowest point's material velocity (for a sphere, its centre's): v_B + w x r.
+    const Vec3 r = sc.shape.kind == ContactShape::Kind::kSphere ? X.R() * sc.shape.centre : point - X.p();
+    const double vz0 = V[1][2] + V[0][0] * r[1] - V[0][1] * r[0];
     if (std::max(depth0, depth0 - 2 * h * vz0) <= 0) continue;
-    Active ac;
+    if (n_active_ == active_.size()) active_.emplace_back();
+    Active& ac = active_[n_active_++];
     ac.index = c;
     ac.depth0 = depth0;
+    ac.columns.clear();
     if (kin_) {
       kin_->StationJacobian(sc.body, point, &ac.columns);
     } else {
+      const MobilizedBody& b = matter_.getMobilizedBody(sc.body);
       RowVector_<Vec3> JS;
       matter_.calcStationJacobian(s, sc.body, b.findStationAtGroundPoint(s, point), JS);
       for (int j = 0; j < n; ++j)
         if (JS[j] != Vec3(0)) ac.columns.emplace_back(j, JS[j]);
     }
-    active_.push_back(std::move(ac));
   }
+  const auto active = [this] { return std::make_pair(active_.begin(), active_.begin() + static_cast<std::ptrdiff_t>(n_active_)); };
 
   const Vector q0 = s.getQ();
   const int nq = q0.size();
-  Vector uv(n), qdot(nq);
-  std::vector<double> qt(nq), fj(n), Kj(n), Dj(n), q0v(nq);
+  uv_.resize(n);
+  qdot_.resize(nq);
+  qt_.resize(static_cast<size_t>(nq));
+  q0v_.resize(static_cast<size_t>(nq));
+  A_.resize(un * un);
+  Vector &uv = uv_, &qdot = qdot_;
+  std::vector<double>&qt = qt_, &fj = fj_, &Kj = Kj_, &Dj = Dj_, &q0v = q0v_, &A = A_, &R = R_, &du = du_;
   for (int i = 0; i < nq; ++i) q0v[i] = q0[i];
-  std::vector<double> A(static_cast<size_t>(n) * n), R(n), du(n);
   // Residual at u, its merit and (if jac) the Newton matrix A = dR/du.
   auto evaluate = [&](const std::vector<double>& u, bool jac) {
     for (int i = 0; i < n; ++i) {
@@ -224,7 +261,8 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
         if (jac) A[i * n + i] -= h * (h * Kj[i] + Dj[i]);
       }
     }
-    for (Active& ac : active_) {
+    for (auto [it, end] = active(); it != end; ++it) {
+      Active& ac = *it;
       Vec3 v(0);
       for (const auto& [j, c] : ac.columns) v += c * u[j];
       ContactLawForce(law_, contacts_[ac.index].mu, ac.depth0, h, v, &ac.F, ac.G);
@@ -243,18 +281,29 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     return phi;
   };
 
-  std::vector<double> u = u0, trial(n);
+  std::vector<double>&u = u_, &trial = trial_;
+  u = u0;
+  piv_.resize(un);
   bool converged = false;
-  double last_du = 0;
+  double last_du = 0, prev_du = 0;
+  // Simplified Newton: the matrix is factored at the start and again only when the iteration
+  // stops contracting fast (|du| falling by less than 4x, or the line search cutting the step);
+  // otherwise the factors are reused. The converged u meets the same tolerance either way.
   double phi = evaluate(u, true);
+  bool factored = false;
   for (int it = 0; it < settings_.max_newton_iterations; ++it) {
     ++stats_.newton_iterations;
+    if (!factored) {
+      ++stats_.factorizations;
+      if (!LuFactor(n, A.data(), piv_.data())) break;
+      factored = true;
+    }
     for (int i = 0; i < n; ++i) du[i] = -R[i];
-    if (!LuSolve(n, A.data(), du.data())) break;
+    LuSolve(n, A.data(), piv_.data(), du.data());
     double alpha = 1, phi_trial = 0;
     for (int ls = 0; ls < 10; ++ls) {
       for (int i = 0; i < n; ++i) trial[i] = u[i] + alpha * du[i];
-      phi_trial = evaluate(trial, true);
+      phi_trial = evaluate(trial, false);
       if (phi_trial <= (1 - 1e-4 * alpha) * phi || phi == 0) break;
       alpha *= 0.5;
     }
@@ -271,6 +320,11 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
       converged = true;
       break;
     }
+    if (alpha < 1 || (it > 0 && last_du > 0.25 * prev_du)) {
+      phi = evaluate(u, true);  // the matrix at the current u, factored next iteration
+      factored = false;
+    }
+    prev_du = last_du;
   }
   if (!converged) {
     // Name the largest residual row: a contact's or a joint's mobility.
@@ -280,11 +334,11 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
       if (!(std::abs(R[i]) <= std::abs(R[worst]))) worst = i;
     std::string where = joints_ ? joints_->MobilityName(worst) : "";
     double best = 0;
-    for (const Active& ac : active_)
-      for (const auto& [j, c] : ac.columns)
+    for (auto [it, end] = active(); it != end; ++it)
+      for (const auto& [j, c] : it->columns)
         if (j == worst && c.norm() > best) {
           best = c.norm();
-          where = "contact " + contacts_[ac.index].name;
+          where = "contact " + contacts_[it->index].name;
         }
     char buf[200];
     std::snprintf(buf, sizeof buf, "residual %.3g at mobility %d (%s), last update %.3g after %d iterations",
@@ -294,7 +348,7 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     return false;
   }
   // Accept: the forces that acted (evaluated at the accepted u), then q1 = q0 + h N(q0) u1.
-  for (const Active& ac : active_) force_[ac.index] = Vec3(ac.F[0], ac.F[1], ac.F[2]);
+  for (auto [it, end] = active(); it != end; ++it) force_[it->index] = Vec3(it->F[0], it->F[1], it->F[2]);
   for (int i = 0; i < n; ++i) uv[i] = u[i];
   matter_.multiplyByN(s, false, uv, qdot);
   Vector q1 = q0;

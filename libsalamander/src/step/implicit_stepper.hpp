@@ -71,6 +71,7 @@ struct ImplicitSettings {
 struct ImplicitStats {
   int64_t substeps = 0;           ///< accepted sub-steps (halves count as their own)
   int64_t newton_iterations = 0;
+  int64_t factorizations = 0;     ///< LU factorizations of the Newton matrix (reused between iterations)
   int64_t retries = 0;            ///< sub-steps retried in halves
   int64_t realizations = 0;       ///< Simbody realizations to Dynamics
 };
@@ -111,9 +112,20 @@ class ImplicitStepper {
   };
   bool own_kinematics_;                  // the tree is Pin/Universal/Free only (TreeKinematics)
   std::unique_ptr<TreeKinematics> kin_;  // made at the first sub-step; null: Simbody's calcM and station Jacobians
-  std::vector<Active> active_;
+  std::vector<Active> active_;  // a pool: the first n_active_ are this sub-step's
+  size_t n_active_ = 0;
   std::vector<double> M_;
   SimTK::Vector residual_;
+  // The contacts' bodies, each once (a segment's two rims share one), and per sub-step their
+  // transform and spatial velocity in ground.
+  std::vector<int> slot_of_contact_;
+  std::vector<SimTK::MobilizedBodyIndex> slot_body_;
+  std::vector<SimTK::Transform> slot_X_;
+  std::vector<SimTK::SpatialVec> slot_V_;
+  // Newton scratch (sized at the first sub-step).
+  std::vector<double> a_, u0_, scale_, qt_, fj_, Kj_, Dj_, q0v_, A_, R_, du_, u_, trial_;
+  std::vector<int> piv_;
+  SimTK::Vector uv_, qdot_;
 };
 
 }  // namespace salamander::step
