@@ -11,21 +11,14 @@ namespace salamander {
 using namespace SimTK;
 
 
-void Simulation::FillSample(Sample* out) const {
-  const Impl& m = *impl_;
-  const State& s = m.S();
-  m.system.realize(s, Stage::Velocity);
-  Sample& x = *out;
-  x.time_s = time_s();
-  x.utime = static_cast<int64_t>(std::llround(x.time_s * 1e6));
+namespace {
+
+// What the controller senses, shared by samples and sensors (the field names are the same):
+// joints, centre of mass, heading, foot forces and flags. `s` is realized to Velocity.
+template <class Out>
+void FillSensed(const Simulation::Impl& m, const State& s, double threshold, Out* out) {
+  Out& x = *out;
   const body::BodyTree& b = *m.body;
-  x.segments.resize(b.segments.size());
-  for (size_t i = 0; i < b.segments.size(); ++i) {
-    const Transform& X = b.segments[i].getBodyTransform(s);
-    const Quaternion q = X.R().convertRotationToQuaternion();
-    for (int k = 0; k < 3; ++k) x.segments[i].position_m[k] = X.p()[k];
-    for (int k = 0; k < 4; ++k) x.segments[i].quaternion[k] = q[k];
-  }
   x.joint_angle_rad.resize(b.joints.size());
   x.joint_rate_rad_s.resize(b.joints.size());
   for (size_t i = 0; i < b.joints.size(); ++i) {
@@ -39,6 +32,34 @@ void Simulation::FillSample(Sample* out) const {
     x.com_velocity_m_s[k] = vcom[k];
   }
   x.heading_rad = m.heading + std::remainder(b.Heading(s) - m.heading, 2 * M_PI);
+  for (size_t ci = 0; ci < b.contacts.size(); ++ci) {
+    const body::ContactPoint& c = b.contacts[ci];
+    if (c.limb < 0) continue;
+    const double fn = m.FootNormalForce(s, ci);
+    x.foot_force_N[c.limb] = fn;
+    x.foot_down[c.limb] = fn > threshold ? 1 : 0;
+  }
+}
+
+}  // namespace
+
+void Simulation::FillSample(Sample* out) const {
+  const Impl& m = *impl_;
+  const State& s = m.S();
+  m.system.realize(s, Stage::Velocity);
+  Sample& x = *out;
+  const double threshold = foot_down_threshold_N();
+  FillSensed(m, s, threshold, &x);
+  x.time_s = time_s();
+  x.utime = static_cast<int64_t>(std::llround(x.time_s * 1e6));
+  const body::BodyTree& b = *m.body;
+  x.segments.resize(b.segments.size());
+  for (size_t i = 0; i < b.segments.size(); ++i) {
+    const Transform& X = b.segments[i].getBodyTransform(s);
+    const Quaternion q = X.R().convertRotationToQuaternion();
+    for (int k = 0; k < 3; ++k) x.segments[i].position_m[k] = X.p()[k];
+    for (int k = 0; k < 4; ++k) x.segments[i].quaternion[k] = q[k];
+  }
   x.trunk_dorsal_z.resize(body::kNumTrunkSegments);
   for (size_t i = 0; i < body::kNumTrunkSegments; ++i)
     x.trunk_dorsal_z[i] = b.segments[body::kFirstTrunk + i].getBodyRotation(s).asMat33()(2, 2);
@@ -46,15 +67,10 @@ void Simulation::FillSample(Sample* out) const {
   double lowest = Infinity;
   for (size_t i = 0; i < body::kNumHeadNeckTrunk; ++i) lowest = std::min(lowest, b.LowestZ(s, i));
   x.lowest_body_z_m = lowest;
-  const double threshold = foot_down_threshold_N();
-  for (size_t ci = 0; ci < b.contacts.size(); ++ci) {
-    const body::ContactPoint& c = b.contacts[ci];
+  for (const body::ContactPoint& c : b.contacts) {
     if (c.limb < 0) continue;
     const Vec3 p = b.Mobod(c).findStationLocationInGround(s, c.shape.centre);
     for (int k = 0; k < 3; ++k) x.foot_position_m[c.limb][k] = p[k];
-    const double fn = m.FootNormalForce(s, ci);
-    x.foot_force_N[c.limb] = fn;
-    x.foot_down[c.limb] = fn > threshold ? 1 : 0;
   }
   // Body contact per axial segment (DESIGN 16): its contact points' normal forces, judged by
   // the feet's threshold; immersion: the open water covers every segment, the ground none.
@@ -83,17 +99,13 @@ Sample Simulation::CurrentSample() const {
 }
 
 Sensors Simulation::CurrentSensors() const {
-  Sample x = CurrentSample();
-  Sensors s;
-  s.time_s = x.time_s;
-  s.joint_angle_rad = x.joint_angle_rad;
-  s.joint_rate_rad_s = x.joint_rate_rad_s;
-  s.com_m = x.com_m;
-  s.com_velocity_m_s = x.com_velocity_m_s;
-  s.heading_rad = x.heading_rad;
-  s.foot_force_N = x.foot_force_N;
-  s.foot_down = x.foot_down;
-  return s;
+  // Only what the controller senses (not a whole Sample: this runs every tick).
+  const State& s = impl_->S();
+  impl_->system.realize(s, Stage::Velocity);
+  Sensors x;
+  FillSensed(*impl_, s, foot_down_threshold_N(), &x);
+  x.time_s = time_s();
+  return x;
 }
 
 double Simulation::total_mass_kg() const {
