@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the build to a temporary prefix, builds a consumer project against it in Release
-# (NDEBUG) with find_package(salamander), and runs it; then has the installed salamander-sim
+# (NDEBUG) with find_package(salamander), and runs it and the README's C++ example; then has the installed salamander-sim
 # load an out-of-tree plugin by path and `prescribed` by name from the install prefix.
 set -euo pipefail
 build=$1
@@ -8,12 +8,18 @@ src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
+# The README's C++ example (the fenced block after its readme-example marker), without its
+# #include lines, becomes the body of a main() (readme_example.cpp).
+awk '/<!-- readme-example:/ {mark = 1; next} mark && /^```cpp/ {on = 1; next} on && /^```/ {exit}
+     on && !/^#include/ {print}' "$src/README.md" > "$tmp/readme_example_body.inc"
+[ -s "$tmp/readme_example_body.inc" ] || { echo "no readme-example block in README.md"; exit 1; }
 cmake -S "$src/tests/consumer" -B "$tmp/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$tmp/prefix" > "$tmp/configure.log"
+  -DCMAKE_PREFIX_PATH="$tmp/prefix" -DREADME_EXAMPLE_BODY="$tmp/readme_example_body.inc" > "$tmp/configure.log"
 cmake --build "$tmp/build" > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 grep -q -- "-DNDEBUG" "$tmp/build/compile_commands.json" 2>/dev/null || \
   grep -rq -- "-DNDEBUG" "$tmp/build/build.ninja"
 "$tmp/build/consumer"
+"$tmp/build/readme_example"
 unset SALAMANDER_PLUGIN_PATH SALAMANDER_CONFIG_PATH
 cd "$tmp"
 sim="$tmp/prefix/bin/salamander-sim"

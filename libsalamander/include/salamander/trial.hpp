@@ -134,8 +134,58 @@ struct TrialResult {
   std::string sim_description;
 };
 
-/// Runs a trial. Never throws for a failing trial: divergence and controller failures end
-/// it with a status and diagnosis, keeping what was recorded. @throws for bad settings.
+/// One trial as an object: the simulation and the controller stepped in lock-step, one
+/// control tick per Step(), samples recorded at the telemetry period and handed to the
+/// observers, metrics at the end. RunTrial() is Trial(...).Run().
+///
+///   salamander::Trial trial(config, model, controller);
+///   while (trial.Step()) { /* read trial.simulation(), trial.samples().back() */ }
+///   const salamander::TrialResult& r = trial.Finish();
+///
+/// A failing trial never throws: a numerical fault, a fall, a controller failure, a failing
+/// observer or the stop flag end it with a status and diagnosis, keeping what was recorded.
+class Trial {
+ public:
+  /// Builds the simulation (and resumes from options.resume_path if given) and records the
+  /// first sample. `controller` must outlive the trial. @throws std::invalid_argument for bad
+  /// settings (duration, snapshot time), std::runtime_error for an unreadable snapshot.
+  Trial(const TrialConfig& config, const ModelParams& model, Controller& controller, TrialOptions options = {});
+  ~Trial();
+  Trial(const Trial&) = delete;
+  Trial& operator=(const Trial&) = delete;
+
+  /// One control tick with the controller's activations. Returns false once the trial has
+  /// ended: its duration reached, or a status other than "ok" (then status() says why). Calls
+  /// after the end do nothing and return false.
+  bool Step();
+  /// One control tick with these activations instead of the controller's (num_muscles()
+  /// values in [0, 1], Simulation::muscle_names() order); the controller is not stepped.
+  /// @throws ControllerError for a wrong size or a value out of range (the trial goes on).
+  bool Step(const std::vector<double>& activations);
+  /// Steps to the end, then Finish().
+  const TrialResult& Run();
+  /// Ends the trial where it is: records the last state, tells the observers the end (status,
+  /// diagnosis), computes the metrics. Idempotent; Step() returns false afterwards.
+  const TrialResult& Finish();
+
+  bool done() const;
+  /// "ok" while running and for a trial that reached its duration; else see TrialResult::status.
+  const std::string& status() const;
+  const std::string& diagnosis() const;
+  /// The samples recorded so far (at the telemetry period; the first at the start).
+  const std::vector<Sample>& samples() const;
+  const Simulation& simulation() const;
+  /// Control ticks of the whole trial (duration / control step).
+  int64_t num_ticks() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs a trial: Trial(config, model, controller, options).Run(). Never throws for a failing
+/// trial: divergence and controller failures end it with a status and diagnosis, keeping what
+/// was recorded. @throws for bad settings.
 TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Controller& controller,
                      const TrialOptions& options = {});
 

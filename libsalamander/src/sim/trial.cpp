@@ -174,47 +174,27 @@ void TelemetryObserver::OnEnd(const Sample& last, const std::string& status, con
   writer_->Close();
 }
 
-TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Controller& controller,
-                     const TrialOptions& options) {
-  TrialResult r;
-  Simulation sim(model, config.sim);
-  r.foot_down_threshold_N = sim.foot_down_threshold_N();
-  r.sim_description = sim.Describe();
-  const double dt = config.sim.control_step_s;
-  const double duration = options.duration_override_s > 0 ? options.duration_override_s : config.duration_s;
-  const int64_t n_ticks = static_cast<int64_t>(std::llround(duration / dt));
-  const int64_t period = static_cast<int64_t>(std::llround(config.telemetry_period_s / dt));
-  if (!(duration <= kMaxTrialDurationS) || n_ticks < 1) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "trial duration %g s: expected at least one control step (%g s) and at most %g s",
-                  duration, dt, kMaxTrialDurationS);
-    throw std::invalid_argument(buf);
-  }
-  if (options.snapshot_at_s >= 0 && !(options.snapshot_at_s <= duration + dt)) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "snapshot time %g s is past the trial's end (%g s)", options.snapshot_at_s,
-                  duration);
-    throw std::invalid_argument(buf);
-  }
-  const int64_t snapshot_tick =
-      options.snapshot_at_s >= 0 ? static_cast<int64_t>(std::llround(options.snapshot_at_s / dt)) : -1;
-  if (snapshot_tick > n_ticks) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "snapshot time %g s is past the trial's end (%g s)", options.snapshot_at_s,
-                  duration);
-    throw std::invalid_argument(buf);
-  }
-  if (snapshot_tick >= 0 && options.snapshot_path.empty())
-    throw std::invalid_argument("a snapshot time needs a snapshot file");
-  if (snapshot_tick == 0)
-    throw std::invalid_argument("snapshot time " + std::to_string(options.snapshot_at_s) +
-                                " s is before the end of the first control step");
+struct Trial::Impl {
+  Impl(const TrialConfig& c, const ModelParams& m, Controller& ctrl, TrialOptions o)
+      : config(c), model(m), controller(ctrl), options(std::move(o)), sim(m, c.sim) {}
 
+  const TrialConfig config;
+  const ModelParams model;
+  Controller& controller;
+  const TrialOptions options;
+  Simulation sim;
+  TrialResult r;
   std::vector<std::pair<std::string, double>> tel;
-  // An observer that fails (a full disk, a vanished network) ends the trial with status
-  // telemetry_failed; what was recorded is kept.
-  bool telemetry_failed = false;
-  auto record = [&]() {
+  bool telemetry_failed = false;  // an observer failed: the trial ends, what was recorded is kept
+  bool ended = false;             // no more ticks (the status says why)
+  bool finished = false;          // observers told, metrics computed
+  double duration = 0;
+  int64_t n_ticks = 0, period = 1, snapshot_tick = -1, progress_every = 1;
+  std::vector<double> act;
+  std::chrono::steady_clock::time_point wall0;
+  double sim0 = 0;
+
+  void Record() {
     r.samples.push_back(sim.CurrentSample());
     tel = controller.Telemetry();
     // The gait period the metrics use: until plugin ABI 2 reports it, the controller's
@@ -226,11 +206,13 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
       for (auto* o : options.observers) o->OnSample(r.samples.back(), tel);
     } catch (const std::exception& e) {
       telemetry_failed = true;
+      ended = true;
       r.status = "telemetry_failed";
       r.diagnosis = e.what();
     }
-  };
-  if (!options.resume_path.empty()) {
+  }
+
+  void Resume() {
     std::ifstream in(options.resume_path, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open snapshot '" + options.resume_path + "'");
     std::string magic(std::strlen(kSnapshotMagic), '\0');
@@ -253,100 +235,189 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
     if (snapshot_tick >= 0 && snapshot_tick <= sim.tick())
       throw std::invalid_argument("snapshot time " + std::to_string(options.snapshot_at_s) +
                                   " s is not after the resumed time " + std::to_string(sim.time_s()) + " s");
-  } else {
-    record();
   }
 
-  std::vector<double> act(sim.num_muscles(), 0.0);
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double sim0 = sim.time_s();
-  const int64_t progress_every = std::max<int64_t>(1, n_ticks / 100);
-  while (sim.tick() < n_ticks && !telemetry_failed) {
+  void WriteSnapshot() {
+    std::ostringstream out(std::ios::binary);
+    out.write(kSnapshotMagic, static_cast<std::streamsize>(std::strlen(kSnapshotMagic)));
+    PutBlock(out, HashText(config.root.Dump()));
+    PutBlock(out, sim.SaveState());
+    auto cs = controller.SaveState();
+    PutBlock(out, std::string(cs.begin(), cs.end()));
+    PutBlock(out, PackSamples(r.samples));
+    WriteFileAtomically(options.snapshot_path, out.str(), "snapshot");
+  }
+
+  // Checks activations (from the controller or the caller) and applies them.
+  void Apply(const std::vector<double>& a, const std::string& who) {
+    if (a.size() != sim.num_muscles())
+      throw ControllerError(who + " returned " + std::to_string(a.size()) + " activations, expected " +
+                            std::to_string(sim.num_muscles()));
+    for (size_t i = 0; i < a.size(); ++i)
+      if (!(a[i] >= 0 && a[i] <= 1)) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "%s returned activation %g for muscle '%s' at t=%.6f s; expected [0, 1]",
+                      who.c_str(), a[i], sim.muscle_names()[i].c_str(), sim.time_s());
+        throw ControllerError(buf);
+      }
+    sim.SetActivations(a);
+  }
+
+  // One tick with the activations `given`, or the controller's when null.
+  bool Tick(const std::vector<double>* given) {
+    if (ended) return false;
+    if (sim.tick() >= n_ticks) {
+      ended = true;
+      return false;
+    }
     if (options.stop_flag && *options.stop_flag) {
       r.status = "interrupted";
       r.diagnosis = "interrupted by a signal";
-      break;
+      ended = true;
+      return false;
     }
-    try {
-      const auto c0 = std::chrono::steady_clock::now();
-      controller.Step(sim.CurrentSensors(), act);
-      r.controller_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-      if (act.size() != sim.num_muscles())
-        throw ControllerError("controller '" + controller.name() + "' returned " +
-                              std::to_string(act.size()) + " activations, expected " +
-                              std::to_string(sim.num_muscles()));
-      for (size_t i = 0; i < act.size(); ++i)
-        if (!(act[i] >= 0 && act[i] <= 1)) {
-          char buf[200];
-          std::snprintf(buf, sizeof buf, "controller '%s' returned activation %g for muscle '%s' at t=%.6f s; expected [0, 1]",
-                        controller.name().c_str(), act[i], sim.muscle_names()[i].c_str(), sim.time_s());
-          throw ControllerError(buf);
+    if (given) {
+      Apply(*given, "Trial::Step");  // the caller's error: thrown, the trial goes on
+    } else {
+      try {
+        const auto c0 = std::chrono::steady_clock::now();
+        controller.Step(sim.CurrentSensors(), act);
+        r.controller_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+        Apply(act, "controller '" + controller.name() + "'");
+      } catch (const std::exception& e) {
+        r.status = "controller_failed";
+        r.diagnosis = e.what();
+        if (r.diagnosis.find(" at t=") == std::string::npos) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, " at t=%.6f s", sim.time_s());
+          r.diagnosis += buf;
         }
-      sim.SetActivations(act);
-    } catch (const std::exception& e) {
-      r.status = "controller_failed";
-      r.diagnosis = e.what();
-      if (r.diagnosis.find(" at t=") == std::string::npos) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, " at t=%.6f s", sim.time_s());
-        r.diagnosis += buf;
+        ended = true;
+        return false;
       }
-      break;
     }
     try {
       sim.Step();
     } catch (const DivergenceError& e) {
       r.status = "diverged";
       r.diagnosis = e.what();
-      break;
+      ended = true;
+      return false;
     }
     if (!sim.fall().empty()) {
       r.status = "fell";
       r.diagnosis = sim.fall();
-      break;
+      ended = true;
+      return false;
     }
-    if (sim.tick() % period == 0) record();
-    if (sim.tick() == snapshot_tick) {
-      std::ostringstream out(std::ios::binary);
-      out.write(kSnapshotMagic, static_cast<std::streamsize>(std::strlen(kSnapshotMagic)));
-      PutBlock(out, HashText(config.root.Dump()));
-      PutBlock(out, sim.SaveState());
-      auto cs = controller.SaveState();
-      PutBlock(out, std::string(cs.begin(), cs.end()));
-      PutBlock(out, PackSamples(r.samples));
-      WriteFileAtomically(options.snapshot_path, out.str(), "snapshot");
-    }
+    if (sim.tick() % period == 0) Record();
+    if (sim.tick() == snapshot_tick) WriteSnapshot();
     if (options.progress && sim.tick() % progress_every == 0) options.progress(sim.time_s(), duration);
     if (options.realtime_factor > 0) {
       const double target = (sim.time_s() - sim0) / options.realtime_factor;
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       if (target > wall) std::this_thread::sleep_for(std::chrono::duration<double>(target - wall));
     }
+    if (telemetry_failed) return false;
+    if (sim.tick() >= n_ticks) ended = true;
+    return !ended;
   }
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  r.sim_time_s = sim.time_s();
-  r.real_time_factor = r.wall_s > 0 ? (r.sim_time_s - sim0) / r.wall_s : 0;
-  r.integrator = sim.integrator_stats();
-  // The last state is always recorded, so the log ends where the trial ended.
-  if (r.samples.empty() || r.samples.back().utime != static_cast<int64_t>(std::llround(sim.time_s() * 1e6)))
-    record();
-  for (auto* o : options.observers) {
-    try {
-      o->OnEnd(r.samples.back(), r.status, r.diagnosis);
-    } catch (const std::exception& e) {
-      if (r.status == "ok") {
-        r.status = "telemetry_failed";
-        r.diagnosis = e.what();
+
+  void Finish() {
+    if (finished) return;
+    finished = true;
+    ended = true;
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    r.sim_time_s = sim.time_s();
+    r.real_time_factor = r.wall_s > 0 ? (r.sim_time_s - sim0) / r.wall_s : 0;
+    r.integrator = sim.integrator_stats();
+    // The last state is always recorded, so the log ends where the trial ended.
+    if (r.samples.empty() || r.samples.back().utime != static_cast<int64_t>(std::llround(sim.time_s() * 1e6)))
+      Record();
+    for (auto* o : options.observers) {
+      try {
+        o->OnEnd(r.samples.back(), r.status, r.diagnosis);
+      } catch (const std::exception& e) {
+        if (r.status == "ok") {
+          r.status = "telemetry_failed";
+          r.diagnosis = e.what();
+        }
       }
     }
+    try {
+      r.metrics = ComputeMetrics(r.samples, TrialMetricsOptions(config, model, FrequencyOf(tel)));
+      r.has_metrics = true;
+    } catch (const std::exception&) {
+      r.has_metrics = false;
+    }
   }
-  try {
-    r.metrics = ComputeMetrics(r.samples, TrialMetricsOptions(config, model, FrequencyOf(tel)));
-    r.has_metrics = true;
-  } catch (const std::exception&) {
-    r.has_metrics = false;
+};
+
+Trial::Trial(const TrialConfig& config, const ModelParams& model, Controller& controller, TrialOptions options)
+    : impl_(std::make_unique<Impl>(config, model, controller, std::move(options))) {
+  Impl& m = *impl_;
+  const TrialOptions& o = m.options;
+  m.r.foot_down_threshold_N = m.sim.foot_down_threshold_N();
+  m.r.sim_description = m.sim.Describe();
+  const double dt = config.sim.control_step_s;
+  m.duration = o.duration_override_s > 0 ? o.duration_override_s : config.duration_s;
+  m.n_ticks = static_cast<int64_t>(std::llround(m.duration / dt));
+  m.period = static_cast<int64_t>(std::llround(config.telemetry_period_s / dt));
+  if (!(m.duration <= kMaxTrialDurationS) || m.n_ticks < 1) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "trial duration %g s: expected at least one control step (%g s) and at most %g s",
+                  m.duration, dt, kMaxTrialDurationS);
+    throw std::invalid_argument(buf);
   }
-  return r;
+  if (o.snapshot_at_s >= 0 && !(o.snapshot_at_s <= m.duration + dt)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "snapshot time %g s is past the trial's end (%g s)", o.snapshot_at_s, m.duration);
+    throw std::invalid_argument(buf);
+  }
+  m.snapshot_tick = o.snapshot_at_s >= 0 ? static_cast<int64_t>(std::llround(o.snapshot_at_s / dt)) : -1;
+  if (m.snapshot_tick >= 0 && o.snapshot_path.empty())
+    throw std::invalid_argument("a snapshot time needs a snapshot file");
+  if (m.snapshot_tick == 0)
+    throw std::invalid_argument("snapshot time " + std::to_string(o.snapshot_at_s) +
+                                " s is before the end of the first control step");
+  if (!o.resume_path.empty())
+    m.Resume();
+  else
+    m.Record();
+  m.act.assign(m.sim.num_muscles(), 0.0);
+  m.wall0 = std::chrono::steady_clock::now();
+  m.sim0 = m.sim.time_s();
+  m.progress_every = std::max<int64_t>(1, m.n_ticks / 100);
+  if (m.sim.tick() >= m.n_ticks) m.ended = true;
+}
+
+Trial::~Trial() = default;
+
+bool Trial::Step() { return impl_->Tick(nullptr); }
+bool Trial::Step(const std::vector<double>& activations) { return impl_->Tick(&activations); }
+
+const TrialResult& Trial::Run() {
+  while (impl_->Tick(nullptr)) {
+  }
+  return Finish();
+}
+
+const TrialResult& Trial::Finish() {
+  impl_->Finish();
+  return impl_->r;
+}
+
+bool Trial::done() const { return impl_->ended; }
+const std::string& Trial::status() const { return impl_->r.status; }
+const std::string& Trial::diagnosis() const { return impl_->r.diagnosis; }
+const std::vector<Sample>& Trial::samples() const { return impl_->r.samples; }
+const Simulation& Trial::simulation() const { return impl_->sim; }
+int64_t Trial::num_ticks() const { return impl_->n_ticks; }
+
+TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Controller& controller,
+                     const TrialOptions& options) {
+  Trial trial(config, model, controller, options);
+  return trial.Run();
 }
 
 }  // namespace salamander
