@@ -371,6 +371,50 @@ TEST(PluginSim, FailingControllerExits2AndTheLogStaysReadable) {
   EXPECT_CONTAINS(text, "\"status\": \"controller_failed\"");
 }
 
+// Issue 13: a truncated plugin killed the host with SIGBUS inside dlopen(); a plugin throwing
+// from telemetry() or destroy() called std::terminate.
+TEST(PluginSim, TruncatedPluginIsRefusedNotASigbus) {
+  const std::string tonic = std::string(SALAMANDER_BUILD_PLUGIN_DIR) + "/tonic.so";
+  std::ifstream in(tonic, std::ios::binary);
+  ASSERT_TRUE(in) << tonic;
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 20000u);
+  const std::string cut = WorkFile("truncated_tonic.so");
+  for (const size_t keep : {size_t{3000}, bytes.size() / 2, bytes.size() - 100}) {
+    {
+      std::ofstream out(cut, std::ios::binary | std::ios::trunc);
+      out.write(bytes.data(), static_cast<std::streamsize>(keep));
+    }
+    const std::string msg = Load(cut);
+    EXPECT_CONTAINS(msg, "controller plugin '" + cut + "'");
+    EXPECT_CONTAINS(msg, "the file is truncated or corrupt: it is " + std::to_string(keep) + " bytes");
+    EXPECT_CONTAINS(msg, "rebuild or reinstall the plugin");
+    EXPECT_CONTAINS(What<PluginError>([&] { DescribePlugin(cut); }), "truncated");
+  }
+  // The same through salamander-sim, --describe-plugin included: exit 1 with the message.
+  for (const std::string& args : {"--config standing --duration 0.1 --controller " + Quote(cut),
+                                  "--describe-plugin " + Quote(cut)}) {
+    const RunResult r = Sim(args);
+    EXPECT_EQ(r.rc, 1) << args << "\n" << r.out;
+    EXPECT_CONTAINS(r.out, "the file is truncated or corrupt");
+  }
+}
+
+TEST(PluginSim, ThrowingTelemetryAndDestroyAreGuarded) {
+  const std::string log = WorkFile("telemetry_throws.lcmlog");
+  const RunResult r = Sim("--config standing --duration 0.1 --quiet --controller " + Quote(Broken("telemetry_throws")) +
+                          " --log " + Quote(log));
+  // telemetry() is called for the first sample: the trial ends there as the controller's failure.
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_CONTAINS(r.out, "controller_failed");
+  EXPECT_CONTAINS(r.out, "controller plugin '" + Broken("telemetry_throws") +
+                             "': telemetry() threw an exception across the C boundary: telemetry_throws: no such channel");
+  // destroy() threw after the summary: reported, not std::terminate.
+  EXPECT_CONTAINS(r.out, "destroy() threw an exception across the C boundary: telemetry_throws: destroy failed");
+  const LogContents c = ReadLog(log);
+  EXPECT_EQ(c.end_status, "controller_failed");
+}
+
 TEST(PluginSim, BadPluginsExit1) {
   RunResult r = Sim("--config standing --duration 0.1 --controller cgp");
   EXPECT_EQ(r.rc, 1) << r.out;

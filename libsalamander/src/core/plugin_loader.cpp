@@ -2,12 +2,17 @@
 
 #include <dirent.h>
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -127,7 +132,65 @@ struct PluginController::Impl {
 
 namespace {
 
+// Reads `n` bytes at `offset` of fd; false if the file is shorter.
+bool ReadAt(int fd, uint64_t offset, void* out, size_t n) {
+  return pread(fd, out, n, static_cast<off_t>(offset)) == static_cast<ssize_t>(n);
+}
+
+// The ELF's header tables and loadable segments must lie inside the file: dlopen() maps a
+// truncated plugin and the first touch of a page past its end is a SIGBUS that kills the host
+// (issue 13). Files that are not ELF are left to dlopen(), whose message says so.
+template <class Ehdr, class Phdr>
+void CheckElfExtents(int fd, uint64_t size, const std::string& who) {
+  Ehdr eh;
+  if (!ReadAt(fd, 0, &eh, sizeof eh))
+    throw PluginError(who + ": the file is truncated: " + std::to_string(size) + " bytes, shorter than its ELF header (" +
+                      std::to_string(sizeof eh) + " bytes); rebuild or reinstall the plugin");
+  auto fail = [&](const std::string& what, uint64_t end) {
+    throw PluginError(who + ": the file is truncated or corrupt: it is " + std::to_string(size) + " bytes, but its " +
+                      what + " ends at byte " + std::to_string(end) + "; rebuild or reinstall the plugin");
+  };
+  const uint64_t ph_end = uint64_t{eh.e_phoff} + uint64_t{eh.e_phnum} * eh.e_phentsize;
+  if (eh.e_phentsize != sizeof(Phdr) && eh.e_phnum > 0)
+    throw PluginError(who + ": corrupt ELF: program header entries of " + std::to_string(eh.e_phentsize) +
+                      " bytes, expected " + std::to_string(sizeof(Phdr)));
+  if (ph_end > size) fail("program header table", ph_end);
+  if (eh.e_shoff != 0) {
+    const uint64_t sh_end = uint64_t{eh.e_shoff} + uint64_t{eh.e_shnum} * eh.e_shentsize;
+    if (sh_end > size) fail("section header table", sh_end);
+  }
+  for (unsigned k = 0; k < eh.e_phnum; ++k) {
+    Phdr ph;
+    if (!ReadAt(fd, eh.e_phoff + uint64_t{k} * sizeof ph, &ph, sizeof ph)) fail("program header table", ph_end);
+    if (ph.p_type != PT_LOAD && ph.p_type != PT_DYNAMIC) continue;
+    const uint64_t end = uint64_t{ph.p_offset} + ph.p_filesz;
+    if (end > size) fail(std::string(ph.p_type == PT_LOAD ? "loadable segment " : "dynamic segment ") + std::to_string(k), end);
+  }
+}
+
+void CheckElfFile(const std::string& path, const std::string& who) {
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;  // dlopen() reports it
+  struct stat st {};
+  unsigned char ident[EI_NIDENT] = {};
+  try {
+    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && ReadAt(fd, 0, ident, sizeof ident) &&
+        std::memcmp(ident, ELFMAG, SELFMAG) == 0) {
+      const uint64_t size = static_cast<uint64_t>(st.st_size);
+      if (ident[EI_CLASS] == ELFCLASS64)
+        CheckElfExtents<Elf64_Ehdr, Elf64_Phdr>(fd, size, who);
+      else if (ident[EI_CLASS] == ELFCLASS32)
+        CheckElfExtents<Elf32_Ehdr, Elf32_Phdr>(fd, size, who);
+    }
+  } catch (...) {
+    close(fd);
+    throw;
+  }
+  close(fd);
+}
+
 const salamander_plugin* OpenTable(const std::string& path, void** handle) {
+  CheckElfFile(path, "controller plugin '" + path + "'");
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) throw PluginError("controller plugin '" + path + "': cannot load: " + dlerror());
   auto entry = reinterpret_cast<salamander_plugin_entry_fn>(dlsym(h, SALAMANDER_PLUGIN_ENTRY_SYMBOL));
@@ -297,7 +360,17 @@ PluginController::PluginController(const std::string& path, const ConfigNode* pa
 }
 
 PluginController::~PluginController() {
-  if (impl_->instance) impl_->table->destroy(impl_->instance);
+  // A destructor cannot throw: a plugin's exception is reported and the instance dropped.
+  if (impl_->instance) {
+    try {
+      impl_->table->destroy(impl_->instance);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "warning: %s: destroy() threw an exception across the C boundary: %s\n",
+                   impl_->Who().c_str(), e.what());
+    } catch (...) {
+      std::fprintf(stderr, "warning: %s: destroy() threw an exception across the C boundary\n", impl_->Who().c_str());
+    }
+  }
   // The handle stays open: a plugin's code may still back static data we hold (names).
 }
 
@@ -346,38 +419,65 @@ void PluginController::Step(const Sensors& s, std::vector<double>& activations) 
   activations = m.out;
 }
 
+namespace {
+
+// Calls one entry of the plugin's table: an exception escaping it (across the C boundary)
+// becomes a ControllerError naming the plugin and the call, never std::terminate.
+template <class Call>
+auto Guarded(const std::string& who, const char* call, Call&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    throw ControllerError(who + ": " + call + "() threw an exception across the C boundary: " + e.what());
+  } catch (...) {
+    throw ControllerError(who + ": " + call + "() threw an exception across the C boundary");
+  }
+}
+
+}  // namespace
+
 void PluginController::Reset() {
   char err[1024] = {0};
-  if (impl_->table->reset(impl_->instance, err, sizeof err) != SALAMANDER_OK)
+  const auto* t = impl_->table;
+  void* inst = impl_->instance;
+  if (Guarded(impl_->Who(), "reset", [&] { return t->reset(inst, err, sizeof err); }) != SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": reset failed: " + err);
 }
 
 std::vector<uint8_t> PluginController::SaveState() const {
   char err[1024] = {0};
   size_t n = 0;
-  if (impl_->table->state_size(impl_->instance, &n, err, sizeof err) != SALAMANDER_OK)
+  const auto* t = impl_->table;
+  void* inst = impl_->instance;
+  if (Guarded(impl_->Who(), "state_size", [&] { return t->state_size(inst, &n, err, sizeof err); }) != SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": state_size failed: " + err);
   std::vector<uint8_t> buf(n);
-  if (impl_->table->save_state(impl_->instance, buf.data(), n, err, sizeof err) != SALAMANDER_OK)
+  if (Guarded(impl_->Who(), "save_state", [&] { return t->save_state(inst, buf.data(), n, err, sizeof err); }) !=
+      SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": save_state failed: " + err);
   return buf;
 }
 
 void PluginController::RestoreState(const std::vector<uint8_t>& state) {
   char err[1024] = {0};
-  if (impl_->table->restore_state(impl_->instance, state.data(), state.size(), err, sizeof err) !=
-      SALAMANDER_OK)
+  const auto* t = impl_->table;
+  void* inst = impl_->instance;
+  if (Guarded(impl_->Who(), "restore_state",
+              [&] { return t->restore_state(inst, state.data(), state.size(), err, sizeof err); }) != SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": restore_state failed: " + err);
 }
 
 std::vector<std::pair<std::string, double>> PluginController::Telemetry() const {
   std::vector<std::pair<std::string, double>> v;
-  if (!impl_->table->telemetry) return v;
-  size_t n = impl_->table->telemetry(impl_->instance, nullptr, nullptr, 0);
+  const auto* t = impl_->table;
+  void* inst = impl_->instance;
+  if (!t->telemetry) return v;
+  size_t n = Guarded(impl_->Who(), "telemetry", [&] { return t->telemetry(inst, nullptr, nullptr, 0); });
   impl_->tel_names.assign(n, nullptr);
   impl_->tel_values.assign(n, 0.0);
-  n = std::min(n, impl_->table->telemetry(impl_->instance, impl_->tel_names.data(),
-                                          impl_->tel_values.data(), n));
+  n = std::min(n, Guarded(impl_->Who(), "telemetry", [&] {
+                 return t->telemetry(inst, impl_->tel_names.data(), impl_->tel_values.data(), n);
+               }));
   for (size_t i = 0; i < n; ++i)
     if (impl_->tel_names[i]) v.emplace_back(impl_->tel_names[i], impl_->tel_values[i]);
   return v;

@@ -196,7 +196,16 @@ struct Trial::Impl {
 
   void Record() {
     r.samples.push_back(sim.CurrentSample());
-    tel = controller.Telemetry();
+    try {
+      tel = controller.Telemetry();
+    } catch (const std::exception& e) {  // a plugin's telemetry() failed: the controller did
+      tel.clear();
+      ended = true;
+      if (r.status == "ok") {
+        r.status = "controller_failed";
+        r.diagnosis = e.what();
+      }
+    }
     // The gait period the metrics use: until plugin ABI 2 reports it, the controller's
     // "frequency_Hz" telemetry value (0: not reported). Drive and its threshold wait for ABI 2.
     const double f = FrequencyOf(tel);
