@@ -165,7 +165,9 @@ class Trial {
   /// Steps to the end, then Finish().
   const TrialResult& Run();
   /// Ends the trial where it is: records the last state, tells the observers the end (status,
-  /// diagnosis), computes the metrics. Idempotent; Step() returns false afterwards.
+  /// diagnosis), computes the metrics. Idempotent; Step() returns false afterwards. A Trial
+  /// destroyed without Finish() tells its observers nothing (a log then has no TRIAL_END, as
+  /// after a killed run).
   const TrialResult& Finish();
 
   bool done() const;
