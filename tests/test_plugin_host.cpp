@@ -5,7 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "sim_runner.hpp"
+#include <signal.h>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <algorithm>
 #include <cmath>
@@ -435,6 +442,145 @@ TEST(PluginSim, BadPluginsExit1) {
   EXPECT_CONTAINS(r.out, "parameter 'gain'");
   EXPECT_CONTAINS(r.out, "out of range");
   EXPECT_CONTAINS(r.out, Broken("params"));
+}
+
+// --- the plugin guard (issue 13): crashes, exit() and hangs inside plugin code -----------------
+
+TEST(PluginSim, CrashesInsidePluginCodeAreNamedAndExit2) {
+  const std::string path = Broken("step_crash");
+  const struct {
+    const char* how;
+    const char* says;
+  } cases[] = {{"segv", "the plugin crashed with SIGSEGV (invalid memory access) at address 0x0"},
+               {"abort", "the plugin crashed with SIGABRT"},
+               {"fpe", "the plugin crashed with SIGFPE"},
+               {"ill", "the plugin crashed with SIGILL"},
+               {"overflow", "the plugin crashed with SIGSEGV"},
+               {"exit", "the plugin called exit(); the trial did not finish (exit 2)"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.how);
+    const std::string log = WorkFile(std::string("crash_") + c.how + ".lcmlog");
+    const std::string json = WorkFile(std::string("crash_") + c.how + ".json");
+    const RunResult r = Sim("--config standing --duration 0.2 --quiet --controller " + Quote(path) +
+                            " --set controller.step_crash.how=" + c.how +
+                            " --set controller.step_crash.fail_at_s=0.05 --log " + Quote(log) +
+                            " --summary-json " + Quote(json));
+    EXPECT_EQ(r.rc, 2) << r.out;
+    EXPECT_CONTAINS(r.out, "salamander-sim: controller plugin 'step_crash' (" + path + "), in step() at t=0.050000 s: ");
+    EXPECT_CONTAINS(r.out, c.says);
+    EXPECT_CONTAINS(r.out, "The log, if any, is readable up to its last event; no summary was written.");
+    // The log holds every sample up to the crash (one per 5 ms: 0 ... 0.05 s), and no end.
+    const LogContents l = ReadLog(log);
+    EXPECT_TRUE(l.has_record);
+    EXPECT_EQ(l.samples.size(), 11u);
+    if (!l.samples.empty()) {
+      EXPECT_EQ(l.samples.back().utime, 50000);
+    }
+    EXPECT_TRUE(l.end_status.empty()) << l.end_status;
+    EXPECT_FALSE(std::filesystem::exists(json));
+  }
+}
+
+TEST(PluginSim, HangingPluginCallsHitTheWatchdog) {
+  RunResult r = Sim("--config standing --duration 0.2 --quiet --plugin-timeout 0.5 --controller " +
+                    Quote(Broken("step_hangs")) + " --set controller.step_hangs.fail_at_s=0.05");
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_CONTAINS(r.out, "controller plugin 'step_hangs' (" + Broken("step_hangs") +
+                             "), in step() at t=0.050000 s: the plugin did not return within 0.500000 s, the plugin "
+                             "watchdog's limit (--plugin-timeout S; 0 = off)");
+  r = Sim("--config standing --duration 0.2 --quiet --plugin-timeout 0.5 --controller " + Quote(Broken("create_hangs")));
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_CONTAINS(r.out, "controller plugin 'create_hangs' (" + Broken("create_hangs") +
+                             "), in create(): the plugin did not return within 0.500000 s");
+  r = Sim("--config standing --duration 0.1 --plugin-timeout -1");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "--plugin-timeout: expected seconds >= 0 (0 = no limit)");
+}
+
+// Starts salamander-sim with `args` (output to `out_path`), returns its pid.
+pid_t SpawnSim(const std::vector<std::string>& args, const std::string& out_path) {
+  std::vector<std::string> argv_s = {SALAMANDER_SIM_EXE};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, SALAMANDER_SIM_EXE, &fa, nullptr, argv.data(), ::environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// One SIGTERM (or SIGINT) ends the process within a second even while the plugin is stuck in
+// step() with the watchdog off; the log stays readable.
+TEST(PluginSim, OneSignalEndsARunWhosePluginHangs) {
+  for (const int sig : {SIGTERM, SIGINT}) {
+    SCOPED_TRACE(sig == SIGTERM ? "SIGTERM" : "SIGINT");
+    const std::string log = WorkFile(std::string("hang_signal_") + std::to_string(sig) + ".lcmlog");
+    const std::string out = WorkFile(std::string("hang_signal_") + std::to_string(sig) + ".out");
+    const pid_t pid = SpawnSim({"--config", "standing", "--duration", "1", "--quiet", "--plugin-timeout", "0",
+                                "--controller", Broken("step_hangs"), "--set", "controller.step_hangs.fail_at_s=0.05",
+                                "--log", log},
+                               out);
+    ASSERT_GT(pid, 0);
+    // Wait until the trial is stuck: the sample of t=0.05 s is in the log (and a little more).
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+      std::error_code ec;
+      try {
+        if (std::filesystem::file_size(log, ec) > 0 && ReadLog(log).samples.size() >= 11) break;
+      } catch (const TelemetryError&) {  // read while an event was half written: try again
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ASSERT_EQ(kill(pid, sig), 0);
+    const auto k0 = std::chrono::steady_clock::now();
+    int status = 0;
+    pid_t done = 0;
+    while ((done = waitpid(pid, &status, WNOHANG)) == 0 &&
+           std::chrono::steady_clock::now() - k0 < std::chrono::seconds(20))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - k0).count();
+    if (done == 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      FAIL() << "still running 20 s after the signal";
+    }
+    std::printf("  exited %.3f s after the signal (the grace time is 0.75 s)\n", waited);
+    EXPECT_LT(waited, 3.0);  // "within a second", with room for a loaded machine
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
+    const std::string text = ReadText(out);
+    EXPECT_CONTAINS(text, std::string("salamander-sim: ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
+                              ": the trial did not stop within 0.750000 s (controller plugin 'step_hangs' (" +
+                              Broken("step_hangs") + "), in step() at t=0.050000 s for ");
+    const LogContents l = ReadLog(log);
+    EXPECT_EQ(l.samples.size(), 11u);
+  }
+}
+
+// Issue 13: a plugin reporting 2^60 telemetry values or a 2^60-byte state gave a raw allocation
+// error (exit 1) naming nothing; now it is the plugin's failure, by name.
+TEST(PluginHost, AbsurdCountsAreThePluginsFailure) {
+  PluginController c(Broken("huge_counts"), nullptr, ModelSetup());
+  EXPECT_CONTAINS(What<ControllerError>([&] { c.Telemetry(); }),
+                  "controller plugin '" + Broken("huge_counts") +
+                      "': telemetry() reports 1152921504606846976 values; a plugin may report at most 4096");
+  EXPECT_CONTAINS(What<ControllerError>([&] { c.SaveState(); }),
+                  "state_size() reports 1152921504606846976 bytes; a controller's state may have at most 67108864");
+  const RunResult r = Sim("--config standing --duration 0.1 --quiet --controller " + Quote(Broken("huge_counts")));
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_CONTAINS(r.out, "controller_failed");
+  EXPECT_CONTAINS(r.out, "telemetry() reports 1152921504606846976 values");
 }
 
 }  // namespace

@@ -311,10 +311,11 @@ def timeout():
 # Every trial with the step_hangs plugin: it stands; the trotting trial's step never returns from
 # 0.1 s on. The cycle is the gaits' 500 ms (the plugin reports no frequency), so a 1 s trial has
 # no complete cycle in its window, as in the issue. The simulator is a child of this shell (same
-# process group), so only a kill of the whole group ends it.
+# process group), so only a kill of the whole group ends it. The simulator's own plugin watchdog
+# is off (--plugin-timeout 0): this test is about the experiment's timeout.
 fail=1000000
 case "$*" in *"--config trotting"*) fail=0.1 ;; esac
-"$REAL_SIM" "$@" --controller "$HANG_SO" --set controller.step_hangs.fail_at_s=$fail \
+"$REAL_SIM" "$@" --plugin-timeout 0 --controller "$HANG_SO" --set controller.step_hangs.fail_at_s=$fail \
     --set trial.cycle_period_s=0.5 &
 echo "$! $*" >> "$PIDS"
 wait $!

@@ -18,6 +18,7 @@
 #include "salamander/files.hpp"
 #include "salamander/metrics.hpp"
 #include "salamander/model.hpp"
+#include "salamander/plugin_guard.hpp"
 #include "salamander/plugin_loader.hpp"
 #include "salamander/telemetry.hpp"
 #include "salamander/trial.hpp"
@@ -25,14 +26,8 @@
 namespace salamander::tools {
 namespace {
 
+// Set by the first SIGINT/SIGTERM (the plugin guard's handler); the trial polls it every tick.
 volatile std::sig_atomic_t g_stop = 0;
-volatile std::sig_atomic_t g_signal = 0;
-
-extern "C" void OnSignal(int sig) {
-  if (g_stop) _exit(128 + sig);  // a second signal: leave at once (the log stays readable)
-  g_stop = 1;
-  g_signal = sig;
-}
 
 const char* kHelp = R"(usage: salamander-sim --config FILE|NAME [options]
 
@@ -61,6 +56,8 @@ Runs one trial of the salamander model and prints a summary.
   --list-plugins         list the controller plugins found, with the search path
   --describe-plugin NAME|PATH  print a plugin's declared parameters (name, type, unit,
                          default, range) as a Markdown table
+  --plugin-timeout S     the longest one call into the controller plugin may take (default
+                         10 s; 0 = no limit): past it the run ends with a diagnosis, exit 2
   --quiet                no progress bar and no summary table
   --help, --version
 
@@ -86,9 +83,16 @@ bit-identical to the uninterrupted one. With cpodes (internal BDF history that i
 and with the cpg plugin's default CVODE mode (restart_each_tick: false) it agrees only to the
 integrators' accuracy.
 
+Plugin crashes: a plugin that crashes (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT), calls exit()
+or hangs inside one of its calls ends the run with a message naming the plugin, its path, the
+call and the simulated time, and exit 2; the log is readable up to its last event, no summary
+is written. One SIGINT or SIGTERM stops the trial at the next tick (summary and log complete);
+if the plugin does not return within 0.75 s the process leaves anyway; a second signal leaves
+at once.
+
 Exit codes: 0 ok, or fell (a trunk segment tilted past 90 degrees: the animal fell over, the
 trial stops there; a result, not a fault); 1 bad input (config, flags, plugin); 2 the trial
-diverged or the controller failed; 130/143 interrupted by SIGINT/SIGTERM.
+diverged or the controller failed, crashed, exited or hung; 130/143 interrupted by SIGINT/SIGTERM.
 )";
 
 struct Args {
@@ -96,7 +100,7 @@ struct Args {
                       snapshot, resume;
   std::vector<std::string> sets;
   std::string duration, seed;  // as given; checked by the config loader against the key table
-  double realtime = 0, snapshot_at = -1;
+  double realtime = 0, snapshot_at = -1, plugin_timeout = kDefaultPluginCallTimeoutS;
   bool print_config = false, list_plugins = false, quiet = false;
   std::string describe_plugin;
 };
@@ -169,7 +173,10 @@ Args Parse(int argc, char** argv, bool* done) {
     else if (f == "--print-config") a.print_config = true;
     else if (f == "--list-plugins") a.list_plugins = true;
     else if (f == "--describe-plugin") a.describe_plugin = value();
-    else if (f == "--quiet") a.quiet = true;
+    else if (f == "--plugin-timeout") {
+      a.plugin_timeout = ParseNumber(f, value());
+      if (a.plugin_timeout < 0) Usage("--plugin-timeout: expected seconds >= 0 (0 = no limit)");
+    } else if (f == "--quiet") a.quiet = true;
     else Usage("unknown option '" + f + "'");
   }
   if (a.snapshot_at >= 0 && a.snapshot.empty()) Usage("--snapshot-at needs --snapshot FILE");
@@ -214,6 +221,14 @@ int Run(int argc, char** argv) {
   bool done = false;
   Args a = Parse(argc, argv, &done);
   if (done) return 0;
+  // From here on plugin code may run (even --describe-plugin runs its constructors): crashes,
+  // exit() and hangs inside it are reported, and a signal stops the trial cleanly (the trial
+  // polls the flag every tick) or, within the grace time, the process.
+  PluginGuardOptions guard;
+  guard.call_timeout_s = a.plugin_timeout;
+  guard.stop_flag = &g_stop;
+  guard.program = "salamander-sim";
+  InstallPluginGuard(guard);
   if (a.list_plugins) {
     std::cout << "search path:\n";
     for (const auto& d : PluginSearchPath()) std::cout << "  " << d << "\n";
@@ -239,9 +254,6 @@ int Run(int argc, char** argv) {
     return 0;
   }
   if (a.config.empty()) Usage("--config is required");
-  // From here on a signal stops the trial cleanly (the trial polls the flag every tick).
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
   const std::string config_path = FindConfigFile(a.config);
   // --controller replaces the controller section: the plugin given, parameters at defaults
   // unless --set gives them. Then --set in order, then --duration and --seed, all checked by
@@ -374,7 +386,7 @@ int Run(int argc, char** argv) {
     if (n < 0 || n >= static_cast<int>(sizeof buf)) throw std::logic_error("timing JSON buffer too small");
     WriteFileAtomically(a.timing_json, buf, "--timing-json");
   }
-  if (r.status == "interrupted") return 128 + static_cast<int>(g_signal ? g_signal : SIGINT);
+  if (r.status == "interrupted") return 128 + (PluginGuardStopSignal() ? PluginGuardStopSignal() : SIGINT);
   if (r.status == "fell") return 0;  // the animal fell; the software worked (docs/metrics.md)
   if (r.status != "ok") {
     if (a.quiet) return 2;

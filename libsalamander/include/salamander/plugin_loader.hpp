@@ -22,6 +22,11 @@ class ControllerError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The most telemetry values one plugin may report (more is the plugin's failure, exit 2).
+inline constexpr size_t kMaxPluginTelemetryValues = 4096;
+/// The largest controller state a plugin may save, in bytes (64 MiB; ours are under 1 kB).
+inline constexpr size_t kMaxPluginStateBytes = size_t{64} << 20;
+
 /// Directories searched for a plugin given by name, in order: SALAMANDER_PLUGIN_PATH
 /// (colon-separated), the build tree (only when this library runs from it), the install dir.
 std::vector<std::string> PluginSearchPath();

@@ -5,6 +5,7 @@
 #include "salamander/files.hpp"
 #include "salamander/metrics.hpp"
 #include "salamander/model.hpp"
+#include "salamander/plugin_guard.hpp"
 #include "salamander/plugin_loader.hpp"
 #include "salamander/sample.hpp"
 #include "salamander/simulation.hpp"

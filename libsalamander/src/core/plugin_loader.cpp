@@ -19,6 +19,7 @@
 #include "salamander/plugin_api.h"
 
 #include "core/paths.hpp"
+#include "core/plugin_guard.hpp"
 
 namespace salamander {
 using internal::Dirname;
@@ -108,6 +109,7 @@ std::string ResolvePlugin(const std::string& spec) {
 
 struct PluginController::Impl {
   std::string path;
+  int site = 0;  // the plugin guard's name for it (core/plugin_guard.hpp)
   void* handle = nullptr;
   const salamander_plugin* table = nullptr;
   void* instance = nullptr;
@@ -191,6 +193,9 @@ void CheckElfFile(const std::string& path, const std::string& who) {
 
 const salamander_plugin* OpenTable(const std::string& path, void** handle) {
   CheckElfFile(path, "controller plugin '" + path + "'");
+  // dlopen() runs the plugin's constructors and the entry point is its code: both are calls.
+  internal::PluginCall call(internal::RegisterPluginSite("controller plugin '" + path + "'"), "load",
+                            std::nan(""));
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) throw PluginError("controller plugin '" + path + "': cannot load: " + dlerror());
   auto entry = reinterpret_cast<salamander_plugin_entry_fn>(dlsym(h, SALAMANDER_PLUGIN_ENTRY_SYMBOL));
@@ -259,6 +264,7 @@ PluginController::PluginController(const std::string& path, const ConfigNode* pa
   m.table = OpenTable(path, &m.handle);
   const salamander_plugin* t = m.table;
   const std::string who = m.Who();
+  m.site = internal::RegisterPluginSite("controller plugin '" + std::string(t->name) + "' (" + path + ")");
 
   // Validate the config section against the declared parameters.
   ConfigNode section = params && !params->IsNull() ? *params : ConfigNode::LoadString("{}", "<defaults>");
@@ -346,6 +352,7 @@ PluginController::PluginController(const std::string& path, const ConfigNode* pa
   char err[1024] = {0};
   int rc = SALAMANDER_ERROR;
   try {
+    internal::PluginCall call(m.site, "create", std::nan(""));
     rc = t->create(&args, &m.instance, err, sizeof err);
   } catch (...) {
     std::snprintf(err, sizeof err, "create() threw an exception across the C boundary");
@@ -363,6 +370,7 @@ PluginController::~PluginController() {
   // A destructor cannot throw: a plugin's exception is reported and the instance dropped.
   if (impl_->instance) {
     try {
+      internal::PluginCall call(impl_->site, "destroy", std::nan(""));
       impl_->table->destroy(impl_->instance);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "warning: %s: destroy() threw an exception across the C boundary: %s\n",
@@ -397,6 +405,7 @@ void PluginController::Step(const Sensors& s, std::vector<double>& activations) 
   // Sentinel: a plugin that writes fewer values than asked leaves NaN behind.
   std::fill(m.out.begin(), m.out.end(), std::nan(""));
   try {
+    internal::PluginCall call(m.site, "step", s.time_s);
     rc = m.table->step(m.instance, &in, m.out.data(), m.num_muscles, err, sizeof err);
   } catch (const std::exception& e) {
     m.Fail(std::string("step threw an exception across the C boundary: ") + e.what(), s.time_s);
@@ -424,8 +433,10 @@ namespace {
 // Calls one entry of the plugin's table: an exception escaping it (across the C boundary)
 // becomes a ControllerError naming the plugin and the call, never std::terminate.
 template <class Call>
-auto Guarded(const std::string& who, const char* call, Call&& f) -> decltype(f()) {
+auto Guarded(const PluginController::Impl& m, const char* call, Call&& f) -> decltype(f()) {
+  const std::string who = m.Who();
   try {
+    internal::PluginCall scope(m.site, call, std::nan(""));
     return f();
   } catch (const std::exception& e) {
     throw ControllerError(who + ": " + call + "() threw an exception across the C boundary: " + e.what());
@@ -440,7 +451,7 @@ void PluginController::Reset() {
   char err[1024] = {0};
   const auto* t = impl_->table;
   void* inst = impl_->instance;
-  if (Guarded(impl_->Who(), "reset", [&] { return t->reset(inst, err, sizeof err); }) != SALAMANDER_OK)
+  if (Guarded(*impl_, "reset", [&] { return t->reset(inst, err, sizeof err); }) != SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": reset failed: " + err);
 }
 
@@ -449,10 +460,14 @@ std::vector<uint8_t> PluginController::SaveState() const {
   size_t n = 0;
   const auto* t = impl_->table;
   void* inst = impl_->instance;
-  if (Guarded(impl_->Who(), "state_size", [&] { return t->state_size(inst, &n, err, sizeof err); }) != SALAMANDER_OK)
+  if (Guarded(*impl_, "state_size", [&] { return t->state_size(inst, &n, err, sizeof err); }) != SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": state_size failed: " + err);
+  if (n > kMaxPluginStateBytes)
+    throw ControllerError(impl_->Who() + ": state_size() reports " + std::to_string(n) +
+                          " bytes; a controller's state may have at most " + std::to_string(kMaxPluginStateBytes) +
+                          " bytes (kMaxPluginStateBytes)");
   std::vector<uint8_t> buf(n);
-  if (Guarded(impl_->Who(), "save_state", [&] { return t->save_state(inst, buf.data(), n, err, sizeof err); }) !=
+  if (Guarded(*impl_, "save_state", [&] { return t->save_state(inst, buf.data(), n, err, sizeof err); }) !=
       SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": save_state failed: " + err);
   return buf;
@@ -462,7 +477,7 @@ void PluginController::RestoreState(const std::vector<uint8_t>& state) {
   char err[1024] = {0};
   const auto* t = impl_->table;
   void* inst = impl_->instance;
-  if (Guarded(impl_->Who(), "restore_state",
+  if (Guarded(*impl_, "restore_state",
               [&] { return t->restore_state(inst, state.data(), state.size(), err, sizeof err); }) != SALAMANDER_OK)
     throw ControllerError(impl_->Who() + ": restore_state failed: " + err);
 }
@@ -472,10 +487,14 @@ std::vector<std::pair<std::string, double>> PluginController::Telemetry() const 
   const auto* t = impl_->table;
   void* inst = impl_->instance;
   if (!t->telemetry) return v;
-  size_t n = Guarded(impl_->Who(), "telemetry", [&] { return t->telemetry(inst, nullptr, nullptr, 0); });
+  size_t n = Guarded(*impl_, "telemetry", [&] { return t->telemetry(inst, nullptr, nullptr, 0); });
+  if (n > kMaxPluginTelemetryValues)
+    throw ControllerError(impl_->Who() + ": telemetry() reports " + std::to_string(n) +
+                          " values; a plugin may report at most " + std::to_string(kMaxPluginTelemetryValues) +
+                          " (kMaxPluginTelemetryValues)");
   impl_->tel_names.assign(n, nullptr);
   impl_->tel_values.assign(n, 0.0);
-  n = std::min(n, Guarded(impl_->Who(), "telemetry", [&] {
+  n = std::min(n, Guarded(*impl_, "telemetry", [&] {
                  return t->telemetry(inst, impl_->tel_names.data(), impl_->tel_values.data(), n);
                }));
   for (size_t i = 0; i < n; ++i)
