@@ -50,6 +50,7 @@ add_subdirectory(lcmtypes)
 add_subdirectory(libsalamander)
 add_subdirectory(plugins)
 add_subdirectory(tools)
+add_subdirectory(python)
 
 if(SALAMANDER_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -91,7 +91,9 @@ foreach(_f ${SALAMANDER_PY_SOURCES})
 endforeach()
 # lcm-gen's own __init__.py is dropped: python/salamander/__init__.py imports every *_t module.
 add_custom_command(OUTPUT ${_sal_py_outputs}
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${_sal_pygen} ${_sal_pypkg}
+  # (Only the files made here are replaced: the folder also holds the bindings, python/.)
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${_sal_pygen}
+  COMMAND ${CMAKE_COMMAND} -E rm -f ${_sal_py_outputs}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_sal_pygen} ${_sal_pypkg}
   COMMAND ${LCM_GEN_EXECUTABLE} -p --ppath ${_sal_pygen} ${SALAMANDER_LCM_FILES}
   COMMAND ${CMAKE_COMMAND} -E copy ${_sal_py_gen_files} ${_sal_pypkg}

@@ -20,3 +20,16 @@ for _module in _pkgutil.iter_modules(__path__):
             _importlib.import_module("." + _module.name, __name__), _module.name)
         __all__.append(_module.name)
 del _module
+
+# The bindings (salamander._core, a compiled module) load on first use of one of their names, so
+# that reading logs (salamander.log) never needs them.
+_CORE_NAMES = ("Trial", "ConfigError", "PluginError", "ControllerError", "TelemetryError",
+               "DivergenceError")
+__all__ += list(_CORE_NAMES)
+
+
+def __getattr__(name):
+    if name in _CORE_NAMES:
+        from . import _core
+        return getattr(_core, name)
+    raise AttributeError("module 'salamander' has no attribute %r" % name)

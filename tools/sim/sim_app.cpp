@@ -22,6 +22,7 @@
 #include "salamander/plugin_loader.hpp"
 #include "salamander/telemetry.hpp"
 #include "salamander/trial.hpp"
+#include "salamander/trial_spec.hpp"
 
 namespace salamander::tools {
 namespace {
@@ -254,16 +255,18 @@ int Run(int argc, char** argv) {
     return 0;
   }
   if (a.config.empty()) Usage("--config is required");
-  const std::string config_path = FindConfigFile(a.config);
-  // --controller replaces the controller section: the plugin given, parameters at defaults
-  // unless --set gives them. Then --set in order, then --duration and --seed, all checked by
-  // the loader like the file's own keys.
-  ConfigNode root = ConfigNode::LoadFile(config_path);
-  if (!a.controller.empty()) root.Set("controller", "{plugin: '" + a.controller + "'}", "--controller");
-  ApplySetArguments(root, a.sets);
-  if (!a.duration.empty()) root.Set("trial.duration_s", a.duration, "--duration '" + a.duration + "'");
-  if (!a.seed.empty()) root.Set("trial.seed", a.seed, "--seed '" + a.seed + "'");
-  TrialConfig cfg = LoadTrialConfigNode(root);
+  // --controller replaces the controller section (parameters at defaults unless --set gives
+  // them), then --set in order, then --duration and --seed, all checked like the file's keys.
+  TrialSpec spec;
+  spec.config = a.config;
+  spec.model = a.model;
+  spec.controller = a.controller;
+  spec.sets = a.sets;
+  spec.duration_s = a.duration;
+  spec.seed = a.seed;
+  const ResolvedTrial trial = ResolveTrial(spec);
+  const TrialConfig& cfg = trial.config;
+  const std::string& config_path = trial.config_path;
   if (a.snapshot_at >= 0) {
     const double dt = cfg.sim.control_step_s;
     // (Compared in seconds first, so that a huge T never reaches llround.)
@@ -281,8 +284,8 @@ int Run(int argc, char** argv) {
       Usage(buf);
     }
   }
-  const std::string model_path = FindConfigFile(a.model);
-  const ModelParams model = LoadModelFile(model_path);
+  const std::string& model_path = trial.model_path;
+  const ModelParams& model = trial.model;
   const std::string plugin_path = ResolvePlugin(cfg.controller);
   if (!a.print_config)
     CheckRunFiles({{"--config", config_path}, {"--model", model_path}, {"--resume", a.resume},
@@ -317,25 +320,7 @@ int Run(int argc, char** argv) {
   if (!a.lcm_url.empty() || !a.log.empty()) {
     writer = std::make_unique<TelemetryWriter>(a.lcm_url, a.log, cfg.channel_prefix);
     tel_obs = std::make_unique<TelemetryObserver>(writer.get());
-    TrialRecord rec;
-    rec.config_text = resolved;
-    rec.config_hash = HashText(resolved);
-    rec.controller_name = controller.name();
-    rec.controller_path = plugin_path;
-    rec.controller_version = controller.version();
-    rec.library_version = LibraryVersion();
-    std::ostringstream ms;
-    ms << "model " << model_path << ": 15 segments, 27 joints, 52 muscles, total mass "
-       << model.total_mass_kg() << " kg";
-    rec.model_summary = ms.str();
-    rec.seed = static_cast<int64_t>(cfg.sim.seed);
-    rec.foot_down_threshold_N = model.foot_down_threshold_bw * model.total_mass_kg() * 9.81;
-    rec.control_step_s = cfg.sim.control_step_s;
-    rec.telemetry_period_s = cfg.telemetry_period_s;
-    rec.segment_names = SegmentNames();
-    rec.joint_names = JointNames();
-    rec.muscle_names = MuscleNames();
-    writer->WriteRecord(rec, 0);
+    writer->WriteRecord(MakeTrialRecord(trial, controller.name(), plugin_path, controller.version()), 0);
   }
 
   TrialOptions opt;

@@ -11,3 +11,4 @@
 #include "salamander/simulation.hpp"
 #include "salamander/telemetry.hpp"
 #include "salamander/trial.hpp"
+#include "salamander/trial_spec.hpp"

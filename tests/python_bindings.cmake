@@ -1,0 +1,19 @@
+# The Python bindings (python/src/core.cpp, salamander.Trial): pytest through ctest, in the venv
+# of scripts/setup.sh (SALAMANDER_PLOT_PYTHON). A missing pytest or numpy fails the test, never
+# skips it. Not in the sanitizer tree, where the module is not built (python/CMakeLists.txt).
+if(TARGET salamander_python)
+  separate_arguments(_sal_bind_py UNIX_COMMAND "${SALAMANDER_PLOT_PYTHON}")
+  add_test(NAME python_bindings
+    COMMAND ${_sal_bind_py} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bindings.py)
+  set_tests_properties(python_bindings PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${SALAMANDER_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SALAMANDER_SIM=$<TARGET_FILE:salamander-sim>;SALAMANDER_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/python_bindings_out"
+    LABELS "python;processes" TIMEOUT 600)
+endif()
+if(TARGET salamander_python)
+  add_test(NAME python_docs
+    COMMAND ${_sal_bind_py} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_doc_examples.py
+            ${PROJECT_SOURCE_DIR}/docs/python.md ${PROJECT_SOURCE_DIR}/README.md)
+  set_tests_properties(python_docs PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${SALAMANDER_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1"
+    LABELS "python;processes" TIMEOUT 600)
+endif()
