@@ -72,7 +72,7 @@ BodyRun RunCpgTrial(const std::string& name, const std::vector<std::string>& set
   const auto model = salamander::LoadModelFile(SALAMANDER_SOURCE_DIR "/config/model/salamander.yaml");
   salamander::ControllerSetup setup{salamander::MuscleNames(), salamander::JointNames(),
                                     cfg.sim.control_step_s, cfg.sim.seed};
-  salamander::PluginController plugin(salamander::ResolvePlugin(cfg.controller),
+  salamander::PluginController plugin(salamander::ResolveTrialPlugin(cfg),
                                       cfg.has_controller_section ? &cfg.controller_section : nullptr,
                                       setup);
   auto rec = std::make_unique<Recording>(plugin);

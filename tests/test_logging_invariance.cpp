@@ -140,7 +140,7 @@ TrialRun RunOnce(const std::string& config, double period_s, bool logging, const
   setup.joint_names = salamander::JointNames();
   setup.control_step_s = cfg.sim.control_step_s;
   setup.seed = cfg.sim.seed;
-  salamander::PluginController controller(salamander::ResolvePlugin(cfg.controller),
+  salamander::PluginController controller(salamander::ResolveTrialPlugin(cfg),
                                           cfg.has_controller_section ? &cfg.controller_section : nullptr,
                                           setup);
   TrialRun run;

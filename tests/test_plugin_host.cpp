@@ -167,7 +167,7 @@ ConfigError ParamError(const std::string& section) {
   const TrialConfig cfg = LoadTrialConfigString(TrialText(section), "bad_trial.yaml");
   EXPECT_TRUE(cfg.has_controller_section);
   try {
-    PluginController c(ResolvePlugin(cfg.controller), &cfg.controller_section, ModelSetup());
+    PluginController c(ResolveTrialPlugin(cfg), &cfg.controller_section, ModelSetup());
   } catch (const ConfigError& e) {
     return e;
   } catch (const std::exception& e) {
@@ -182,7 +182,7 @@ TEST(PluginParams, ValidSectionIsAccepted) {
   const TrialConfig cfg = LoadTrialConfigString(
       TrialText("    gain: 0.25\n    count: 10\n    enabled: false\n    mode: swim\n    phases: [-1, 1, 0.5]\n"),
       "good_trial.yaml");
-  PluginController c(ResolvePlugin(cfg.controller), &cfg.controller_section, ModelSetup());
+  PluginController c(ResolveTrialPlugin(cfg), &cfg.controller_section, ModelSetup());
   EXPECT_EQ(c.ResolvedParamsYaml(), "gain: 0.25\ncount: 10\nenabled: false\nmode: swim\nphases: [-1, 1, 0.5]\n");
 }
 
@@ -300,7 +300,7 @@ TEST(PluginStep, FailAtIsRespected) {
   // Before fail_at_s every broken step plugin behaves.
   const TrialConfig cfg = LoadTrialConfigString(
       "controller:\n  plugin: " + Broken("step_nan") + "\n  step_nan: {fail_at_s: 0.3}\n", "t.yaml");
-  PluginController c(ResolvePlugin(cfg.controller), &cfg.controller_section, ModelSetup());
+  PluginController c(ResolveTrialPlugin(cfg), &cfg.controller_section, ModelSetup());
   std::vector<double> act;
   c.Step(SensorsAt(0.25), act);
   ASSERT_EQ(act.size(), MuscleNames().size());
@@ -321,7 +321,7 @@ TEST(PluginTrial, FailingStepStopsTheTrialKeepingTheSamples) {
   const ModelParams model = LoadModelFile(FindConfigFile("model/salamander"));
   ControllerSetup setup = ModelSetup();
   setup.control_step_s = cfg.sim.control_step_s;
-  PluginController c(ResolvePlugin(cfg.controller), &cfg.controller_section, setup);
+  PluginController c(ResolveTrialPlugin(cfg), &cfg.controller_section, setup);
   const TrialResult r = RunTrial(cfg, model, c);
   EXPECT_EQ(r.status, "controller_failed");
   EXPECT_CONTAINS(r.diagnosis, "controller plugin '" + Broken("step_throws") + "'");

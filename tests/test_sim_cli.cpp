@@ -340,7 +340,7 @@ TEST(TrialFiles, ShippedTrialsLoadAndSetOnlyTrialKeys) {
     setup.joint_names = JointNames();
     setup.control_step_s = cfg.sim.control_step_s;
     setup.seed = cfg.sim.seed;
-    EXPECT_NO_THROW(PluginController(ResolvePlugin(cfg.controller),
+    EXPECT_NO_THROW(PluginController(ResolveTrialPlugin(cfg),
                                      cfg.has_controller_section ? &cfg.controller_section : nullptr, setup));
   }
 }

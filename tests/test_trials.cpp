@@ -23,7 +23,7 @@ TrialRun RunConfig(const std::string& name, std::vector<std::string> sets = {}) 
   const auto model = salamander::LoadModelFile(SALAMANDER_SOURCE_DIR "/config/model/salamander.yaml");
   salamander::ControllerSetup setup{salamander::MuscleNames(), salamander::JointNames(), cfg.sim.control_step_s,
                                     cfg.sim.seed};
-  salamander::PluginController c(salamander::ResolvePlugin(cfg.controller),
+  salamander::PluginController c(salamander::ResolveTrialPlugin(cfg),
                                  cfg.has_controller_section ? &cfg.controller_section : nullptr, setup);
   TrialRun out;
   out.r = salamander::RunTrial(cfg, model, c);

@@ -14,3 +14,25 @@ foreach(_p ${SALAMANDER_BROKEN_PLUGINS})
   target_include_directories(broken_${_p} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
   salamander_strict(broken_${_p})
 endforeach()
+
+# Malformed parameter declarations (issue 13): one source, one variant per define, each its own
+# plugin (param_min_gt_max.so, ...). And a plugin whose texts carry escape sequences.
+set(SALAMANDER_BAD_PARAM_PLUGINS
+  param_min_gt_max param_duplicate param_bad_type param_bad_name param_empty_name param_null_name
+  param_nan_range param_null_default param_too_many)
+foreach(_p ${SALAMANDER_BAD_PARAM_PLUGINS})
+  string(TOUPPER ${_p} _define)
+  string(REPLACE "PARAM_" "BAD_PARAM_" _define ${_define})
+  salamander_add_plugin(broken_${_p}
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/bad_params.cpp
+    NAME ${_p} NO_INSTALL OUTPUT_DIRECTORY ${SALAMANDER_BROKEN_PLUGIN_DIR})
+  target_include_directories(broken_${_p} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+  target_compile_definitions(broken_${_p} PRIVATE ${_define})
+  salamander_strict(broken_${_p})
+endforeach()
+salamander_add_plugin(broken_escape_text
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/escape_text.cpp
+  NAME escape_text NO_INSTALL OUTPUT_DIRECTORY ${SALAMANDER_BROKEN_PLUGIN_DIR})
+target_include_directories(broken_escape_text PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+salamander_strict(broken_escape_text)
+list(APPEND SALAMANDER_BROKEN_PLUGINS ${SALAMANDER_BAD_PARAM_PLUGINS} escape_text)

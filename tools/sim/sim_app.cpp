@@ -64,13 +64,28 @@ Runs one trial of the salamander model and prints a summary.
   --quiet                no progress bar and no summary table
   --help, --version
 
-Plugins given by name are searched in SALAMANDER_PLUGIN_PATH, then the build tree (when
-running from it), then <prefix>/lib/salamander/plugins. A config given by name (no leading /,
+Plugins (--controller, --describe-plugin, a trial's controller.plugin) are a path or a name.
+A value with a '/' is a path: an absolute one is used as is; a relative one given on the
+command line (--controller ./x.so, --set controller.plugin=sub/x.so) is taken against the
+current directory, one written in a config file (plugin: ./x.so, sub/x.so, ../x.so) against
+the folder of that config file, wherever salamander-sim runs. A value without '/' is a name,
+looked up as DIR/NAME.so in these folders in order, first match wins: each folder of
+SALAMANDER_PLUGIN_PATH (colon-separated; each must be absolute, a relative entry is an error),
+the build tree's plugins (only when running from the build tree),
+<prefix>/lib/salamander/plugins. A name is never looked up in the current directory, and x.so
+without a slash is the name x: write ./x.so for a file there. When a plugin found in
+SALAMANDER_PLUGIN_PATH hides a built-in one of the same name, a note on stderr says so (and
+--list-plugins marks it). Nothing is loaded before these checks pass; the plugin's declared
+parameters are checked on loading (exit 1 if malformed), and its texts are printed with
+control characters escaped (\xNN).
+
+Configs (--config, --model): a config or model given by name (no leading /,
 ./ or ../, not ending in .yaml or .yml; e.g. walking, trials/walking, model/salamander) is
 looked up as DIR/NAME.yaml, then DIR/trials/NAME.yaml, in these folders in order: each folder
 of SALAMANDER_CONFIG_PATH (colon-separated), the source tree's config/ (only when running from
 the build tree), <prefix>/share/salamander/config. Never in the current directory: write a
-file there as ./NAME.yaml.
+file there as ./NAME.yaml. Both lists of folders, as this installation sees them, are printed
+at the end of --help.
 
 Files: outputs (--log, a file:// --lcm-url with mode=w or a, --summary-json, --timing-json,
 --snapshot) are checked before the trial runs: their directories must exist and be writable,
@@ -141,6 +156,12 @@ Args Parse(int argc, char** argv, bool* done) {
     if (f == "--help" || f == "-h") {
       std::cout << kHelp << "\nConfig folders searched for a name, in order (this installation):\n";
       for (const auto& d : ConfigSearchPath()) std::cout << "  " << d << "\n";
+      std::cout << "Plugin folders searched for a name, in order (this installation):\n";
+      try {
+        for (const auto& d : PluginSearchPath()) std::cout << "  " << d << "\n";
+      } catch (const PluginError& e) {
+        std::cout << "  (none: " << e.what() << ")\n";
+      }
       *done = true;
       return a;
     } else if (f == "--version") {
@@ -215,18 +236,35 @@ int Run(int argc, char** argv) {
   Args a = Parse(argc, argv, &done);
   if (done) return 0;
   if (a.list_plugins) {
-    std::cout << "search path:\n";
-    for (const auto& d : PluginSearchPath()) std::cout << "  " << d << "\n";
+    const std::vector<std::string> dirs = PluginSearchPath();
+    const std::vector<std::string> builtin = BuiltinPluginDirs();
+    std::cout << "search path (a name is never looked up in the current directory):\n";
+    for (size_t i = 0; i < dirs.size(); ++i)
+      std::cout << "  " << dirs[i] << (i + builtin.size() < dirs.size() ? "  (SALAMANDER_PLUGIN_PATH)" : "")
+                << "\n";
     std::cout << "plugins:\n";
-    for (const auto& n : KnownPlugins()) std::cout << "  " << n << "  (" << ResolvePlugin(n) << ")\n";
+    for (const auto& n : KnownPlugins()) {
+      PluginNote note;
+      const std::string path = ResolvePlugin(n, "", &note);
+      std::cout << "  " << SanitizePluginText(n.c_str()) << "  (" << path << ")";
+      if (!note.shadowed.empty()) std::cout << "  [from SALAMANDER_PLUGIN_PATH; shadows the built-in " << note.shadowed << "]";
+      std::cout << "\n";
+    }
     return 0;
   }
   if (!a.describe_plugin.empty()) {
-    const std::string path = ResolvePlugin(a.describe_plugin);
-    std::string name;
-    const auto params = DescribePlugin(path, &name);
-    std::cout << "Parameters of plugin '" << name << "' (" << path << "), section controller." << name
-              << ":\n\n| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+    PluginNote note;
+    const std::string path = ResolvePlugin(a.describe_plugin, "", &note);
+    if (!note.text.empty()) std::fprintf(stderr, "note: %s\n", note.text.c_str());
+    std::string name, version, description;
+    const auto params = DescribePlugin(path, &name, &version, &description);
+    // The section is named by the file's stem (the name a trial gives), whatever the table says.
+    std::string section = path.substr(path.rfind('/') + 1);
+    if (section.size() > 3 && section.compare(section.size() - 3, 3, ".so") == 0) section.resize(section.size() - 3);
+    std::cout << "Parameters of plugin '" << name << "' " << version << " (" << path << "), section controller."
+              << SanitizePluginText(section.c_str()) << ":\n";
+    if (!description.empty()) std::cout << description << "\n";
+    std::cout << "\n| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
     for (const auto& p : params) {
       std::cout << "| `" << p.name << "` | " << p.type << " | " << (p.unit.empty() ? "—" : p.unit) << " | `"
                 << p.default_value << "` | ";
@@ -271,7 +309,9 @@ int Run(int argc, char** argv) {
   }
   const std::string model_path = FindConfigFile(a.model);
   const ModelParams model = LoadModelFile(model_path);
-  const std::string plugin_path = ResolvePlugin(cfg.controller);
+  PluginNote plugin_note;
+  const std::string plugin_path = ResolveTrialPlugin(cfg, &plugin_note);
+  if (!plugin_note.text.empty()) std::fprintf(stderr, "note: %s\n", plugin_note.text.c_str());
   if (!a.print_config)
     CheckRunFiles({{"--config", config_path}, {"--model", model_path}, {"--resume", a.resume},
                    {"controller plugin", plugin_path}},

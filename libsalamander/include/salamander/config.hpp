@@ -110,7 +110,10 @@ class ConfigNode {
   [[noreturn]] void Fail(const std::string& message) const;
 
   const std::string& file() const;
-  int line() const;          ///< 1-based
+  /// True when the document was read by LoadFile (file() is then the path it was read from);
+  /// false for text given in memory (LoadString).
+  bool from_file() const;
+  int line() const;          ///< 1-based; 0 for a value set from the command line (Set)
   const std::string& path() const;  ///< dotted key path from the root ("" for the root)
   /// Location prefix "FILE:LINE".
   std::string where() const;

@@ -30,7 +30,11 @@ struct TrialConfig {
   double cycle_period_s = 0;       ///< 0: from the controller's "frequency_Hz" telemetry
   double telemetry_period_s = 0.005;  ///< recorder and telemetry period (whole control steps)
   std::string channel_prefix = "SAL_";
-  std::string controller;          ///< plugin name or path (controller.plugin)
+  std::string controller;          ///< plugin name or path (controller.plugin), as written
+  /// The folder a relative controller.plugin path is taken against (ResolveTrialPlugin): the
+  /// absolute folder of the config file that holds the value; "" (the current directory) when
+  /// the value came from the command line (--controller, --set) or from text in memory.
+  std::string controller_base_dir;
   bool has_controller_section = false;
   ConfigNode controller_section;   ///< controller.<plugin name>, if present
 };

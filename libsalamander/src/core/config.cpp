@@ -177,6 +177,7 @@ std::string Join(const std::vector<std::string>& v) {
 struct ConfigNode::Impl {
   struct Doc {
     std::string file;
+    bool from_file = false;  // read by LoadFile (file is its path)
     std::map<std::string, Origin> overrides;  // dotted path -> where a --set came from
   };
   std::shared_ptr<Doc> doc;
@@ -273,7 +274,9 @@ ConfigNode ConfigNode::LoadFile(const std::string& path) {
   ::close(fd);
   if (HasNoContent(text))
     throw ConfigError(path, 0, "config file is empty (no keys); expected a YAML map of keys");
-  return LoadString(text, path);
+  ConfigNode root = LoadString(text, path);
+  root.impl_->doc->from_file = true;
+  return root;
 }
 
 ConfigNode ConfigNode::LoadString(const std::string& text, const std::string& source) {
@@ -489,6 +492,7 @@ void ConfigNode::Fail(const std::string& message) const {
 }
 
 const std::string& ConfigNode::file() const { return impl_->doc->file; }
+bool ConfigNode::from_file() const { return impl_->doc->from_file; }
 int ConfigNode::line() const { return impl_->Where().line; }
 const std::string& ConfigNode::path() const { return impl_->path; }
 std::string ConfigNode::where() const {

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -15,8 +16,10 @@
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "salamander/plugin_api.h"
+#include "salamander/trial.hpp"
 
 #include "core/paths.hpp"
 
@@ -44,13 +47,59 @@ const char* TypeName(salamander_param_type t) {
 
 }  // namespace
 
-std::vector<std::string> PluginSearchPath() {
+namespace {
+
+constexpr const char* kPluginPathVar = "SALAMANDER_PLUGIN_PATH";
+
+// The entries of SALAMANDER_PLUGIN_PATH (empty ones skipped). A relative entry is refused: it
+// would name a folder under wherever the user stands (issue 13).
+std::vector<std::string> EnvPluginDirs() {
   std::vector<std::string> dirs;
-  if (const char* env = std::getenv("SALAMANDER_PLUGIN_PATH")) {
+  if (const char* env = std::getenv(kPluginPathVar)) {
     std::stringstream ss(env);
-    for (std::string d; std::getline(ss, d, ':');)
-      if (!d.empty()) dirs.push_back(d);
+    for (std::string d; std::getline(ss, d, ':');) {
+      if (d.empty()) continue;
+      if (d[0] != '/')
+        throw PluginError(std::string(kPluginPathVar) + ": entry '" + SanitizePluginText(d.c_str(), 4096) +
+                          "' is a relative path; every entry must be an absolute folder (starting with /), "
+                          "so that a plugin name never depends on the current directory");
+      dirs.push_back(d);
+    }
   }
+  return dirs;
+}
+
+bool EndsWithSo(const std::string& s) { return s.size() > 3 && s.compare(s.size() - 3, 3, ".so") == 0; }
+
+std::string RealPath(const std::string& p) {
+  char buf[PATH_MAX];
+  return realpath(p.c_str(), buf) ? std::string(buf) : p;
+}
+
+// The path must be a regular file (after symlinks); else a PluginError "WHO: what it is".
+void CheckPluginFile(const std::string& path, const std::string& who) {
+  if (IsFile(path)) return;
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+    throw PluginError(who + ": " + (errno == ENOENT ? std::string("file not found") : std::strerror(errno)));
+  throw PluginError(who + ": is " +
+                    (S_ISDIR(st.st_mode)    ? "a directory"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                     : S_ISCHR(st.st_mode)  ? "a character device"
+                                            : "not a regular file") +
+                    "; expected a shared library (.so)");
+}
+
+std::string JoinSanitized(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + SanitizePluginText(v[i].c_str());
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> BuiltinPluginDirs() {
+  std::vector<std::string> dirs;
   const std::string lib = ThisLibrary();
   // The build tree counts only for a library running from that build tree.
   if (!lib.empty() && Dirname(lib) == SALAMANDER_BUILD_LIB_DIR) dirs.push_back(SALAMANDER_BUILD_PLUGIN_DIR);
@@ -62,6 +111,12 @@ std::vector<std::string> PluginSearchPath() {
   return dirs;
 }
 
+std::vector<std::string> PluginSearchPath() {
+  std::vector<std::string> dirs = EnvPluginDirs();
+  for (auto& d : BuiltinPluginDirs()) dirs.push_back(std::move(d));
+  return dirs;
+}
+
 std::vector<std::string> KnownPlugins() {
   std::set<std::string> names;
   for (const auto& d : PluginSearchPath()) {
@@ -69,41 +124,141 @@ std::vector<std::string> KnownPlugins() {
     if (!dir) continue;
     while (dirent* e = readdir(dir)) {
       std::string n = e->d_name;
-      if (n.size() > 3 && n.compare(n.size() - 3, 3, ".so") == 0) names.insert(n.substr(0, n.size() - 3));
+      if (EndsWithSo(n)) names.insert(n.substr(0, n.size() - 3));
     }
     closedir(dir);
   }
   return {names.begin(), names.end()};
 }
 
-std::string ResolvePlugin(const std::string& spec) {
-  if (spec.empty()) throw PluginError("no controller plugin given; known: " + Join(KnownPlugins()));
-  const bool is_path = spec.find('/') != std::string::npos ||
-                       (spec.size() > 3 && spec.compare(spec.size() - 3, 3, ".so") == 0);
-  if (is_path) {
-    if (!IsFile(spec)) {
-      struct stat st;
-      if (::stat(spec.c_str(), &st) != 0)
-        throw PluginError("controller plugin '" + spec + "': " +
-                          (errno == ENOENT ? std::string("file not found") : std::strerror(errno)));
-      throw PluginError("controller plugin '" + spec + "': is " +
-                        (S_ISDIR(st.st_mode)    ? "a directory"
-                         : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
-                         : S_ISCHR(st.st_mode)  ? "a character device"
-                                                : "not a regular file") +
-                        "; expected a shared library (.so)");
-    }
-    char buf[4096];
-    return realpath(spec.c_str(), buf) ? std::string(buf) : spec;
+std::string ResolvePlugin(const std::string& spec, const std::string& base_dir, PluginNote* note) {
+  if (note) *note = PluginNote{};
+  if (spec.empty()) throw PluginError("no controller plugin given; known: " + JoinSanitized(KnownPlugins()));
+  if (spec.find('/') != std::string::npos) {
+    // A path: absolute as is; relative against base_dir (a config file's folder) or the
+    // current directory. Checked here, before anything is loaded.
+    const bool joined = spec[0] != '/' && !base_dir.empty();
+    const std::string path = joined ? base_dir + "/" + spec : spec;
+    CheckPluginFile(path, joined ? "controller plugin '" + path + "' ('" + spec +
+                                       "' in a config file, taken against the file's folder)"
+                                 : "controller plugin '" + spec + "'");
+    return RealPath(path);
   }
+  // A name: only the plugin folders, never the current directory. "x.so" is the name "x".
+  const std::string name = EndsWithSo(spec) ? spec.substr(0, spec.size() - 3) : spec;
+  const std::string file = name + ".so";
+  const std::vector<std::string> env_dirs = EnvPluginDirs();
+  const std::vector<std::string> builtin = BuiltinPluginDirs();
   std::vector<std::string> tried;
-  for (const auto& d : PluginSearchPath()) {
-    const std::string p = d + "/" + spec + ".so";
-    if (IsFile(p)) return p;
-    tried.push_back(d);
+  for (size_t i = 0; i < env_dirs.size() + builtin.size(); ++i) {
+    const bool from_env = i < env_dirs.size();
+    const std::string& d = from_env ? env_dirs[i] : builtin[i - env_dirs.size()];
+    const std::string p = d + "/" + file;
+    if (!IsFile(p)) {
+      tried.push_back(d);
+      continue;
+    }
+    const std::string found = RealPath(p);
+    if (from_env && note) {
+      for (const auto& b : builtin) {
+        const std::string bp = b + "/" + file;
+        if (IsFile(bp) && RealPath(bp) != found) {
+          note->shadowed = RealPath(bp);
+          note->text = "controller '" + name + "' is taken from " + kPluginPathVar + ": " + found +
+                       "; it shadows the built-in " + note->shadowed;
+          break;
+        }
+      }
+    }
+    return found;
   }
-  throw PluginError("unknown controller '" + spec + "'; known: " + Join(KnownPlugins()) +
-                    " (searched: " + Join(tried, ":") + ")");
+  throw PluginError("unknown controller '" + spec + "'; known: " + JoinSanitized(KnownPlugins()) +
+                    " (searched: " + Join(tried, ":") +
+                    "). A name is looked up only in these folders, never in the current directory: "
+                    "write ./" + file + " for a file there");
+}
+
+std::string ResolveTrialPlugin(const TrialConfig& cfg, PluginNote* note) {
+  return ResolvePlugin(cfg.controller, cfg.controller_base_dir, note);
+}
+
+// --- plugin text ------------------------------------------------------------------------------
+
+namespace {
+
+// The length of the valid UTF-8 character at text[i] (i < n), 0 if it is not one: overlong
+// forms, surrogates, code points past U+10FFFF and cut sequences are invalid. *cp: its value.
+size_t Utf8Char(const unsigned char* text, size_t i, size_t n, uint32_t* cp) {
+  const unsigned char c = text[i];
+  if (c < 0x80) {
+    *cp = c;
+    return 1;
+  }
+  const size_t len = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+  if (len == 0) return 0;
+  uint32_t v = c & (len == 2 ? 0x1fu : len == 3 ? 0x0fu : 0x07u);
+  for (size_t k = 1; k < len; ++k) {
+    if (i + k >= n || (text[i + k] & 0xc0) != 0x80) return 0;
+    v = (v << 6) | (text[i + k] & 0x3fu);
+  }
+  if ((len == 3 && v < 0x800) || (len == 4 && (v < 0x10000 || v > 0x10ffff)) || (v >= 0xd800 && v <= 0xdfff))
+    return 0;
+  *cp = v;
+  return len;
+}
+
+// Characters that steer a terminal or reorder what it shows: C0 controls (newline and tab
+// included), DEL, the C1 controls (U+009B is CSI on some terminals) and the bidirectional
+// formatting characters.
+bool IsControl(uint32_t cp) {
+  return cp < 0x20 || (cp >= 0x7f && cp <= 0x9f) || cp == 0x61c || cp == 0x200e || cp == 0x200f ||
+         (cp >= 0x202a && cp <= 0x202e) || (cp >= 0x2066 && cp <= 0x2069);
+}
+
+// Appends the sanitised form of text[0, n) (up to a NUL) to out, keeping out at most max_bytes;
+// returns false when it had to cut. Reads at most about max_bytes input bytes: every input byte
+// gives at least one output byte.
+bool AppendSanitized(std::string& out, const unsigned char* text, size_t n, size_t max_bytes) {
+  static const char kHex[] = "0123456789abcdef";
+  size_t i = 0;
+  while (i < n && text[i]) {
+    uint32_t cp = 0;
+    size_t len = Utf8Char(text, i, n, &cp);
+    // An invalid sequence is escaped from its lead byte alone (what follows is read afresh); a
+    // control character as all its bytes.
+    const bool escape = len == 0 || IsControl(cp);
+    if (len == 0) len = 1;
+    if (out.size() + (escape ? 4 * len : len) > max_bytes) return false;
+    for (size_t k = 0; k < len; ++k) {
+      if (escape) {
+        out += "\\x";
+        out += kHex[text[i + k] >> 4];
+        out += kHex[text[i + k] & 15];
+      } else {
+        out += static_cast<char>(text[i + k]);
+      }
+    }
+    i += len;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string SanitizePluginText(const char* text, size_t max_bytes) {
+  if (!text) return "";
+  std::string out;
+  if (!AppendSanitized(out, reinterpret_cast<const unsigned char*>(text), static_cast<size_t>(-1), max_bytes))
+    out += "\u2026";
+  return out;
+}
+
+std::string SanitizePluginBuffer(const char* buf, size_t buf_size) {
+  if (!buf) return "";
+  std::string out;
+  if (!AppendSanitized(out, reinterpret_cast<const unsigned char*>(buf), buf_size, kMaxPluginMessageBytes))
+    out += "\u2026";
+  return out;
 }
 
 struct PluginController::Impl {
@@ -121,6 +276,9 @@ struct PluginController::Impl {
   std::vector<double> out;
   mutable std::vector<const char*> tel_names;
   mutable std::vector<double> tel_values;
+  // The plugin's strings as the host keeps them: sanitised copies (issue 13).
+  std::string name, version;
+  std::vector<PluginParamInfo> infos;
 
   std::string Who() const { return "controller plugin '" + path + "'"; }
   [[noreturn]] void Fail(const std::string& what, double t) const {
@@ -189,6 +347,61 @@ void CheckElfFile(const std::string& path, const std::string& who) {
   close(fd);
 }
 
+std::string FormatDouble(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// The plugin's own parameter declarations (issue 13): a bounded count; every name non-empty,
+// made of A-Z a-z 0-9 _ and unique; a known type; for numbers and lists min and max not NaN and
+// min <= max; a default given. @throws PluginError naming the plugin, the parameter (index and
+// name) and what was found against what was expected.
+void CheckParamDecls(const salamander_plugin* t, const std::string& who) {
+  if (t->num_params > kMaxPluginParams)
+    throw PluginError(who + ": declares " + std::to_string(t->num_params) + " parameters; expected at most " +
+                      std::to_string(kMaxPluginParams));
+  std::set<std::string> seen;
+  for (size_t i = 0; i < t->num_params; ++i) {
+    const salamander_param_decl& p = t->params[i];
+    const std::string at = who + ": parameter " + std::to_string(i);
+    if (!p.name) throw PluginError(at + ": name is NULL; expected a name of A-Z a-z 0-9 _");
+    const std::string shown = SanitizePluginText(p.name, 80);
+    if (!p.name[0]) throw PluginError(at + ": name is empty; expected a name of A-Z a-z 0-9 _");
+    const size_t n = strnlen(p.name, kMaxPluginNameBytes + 1);
+    if (n > kMaxPluginNameBytes)
+      throw PluginError(at + " ('" + shown + "'): name is longer than " + std::to_string(kMaxPluginNameBytes) +
+                        " bytes");
+    for (size_t k = 0; k < n; ++k) {
+      const char c = p.name[k];
+      if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'))
+        throw PluginError(at + " ('" + shown + "'): name has the character '" +
+                          SanitizePluginText(std::string(1, c).c_str()) + "' at byte " + std::to_string(k) +
+                          "; expected a name of A-Z a-z 0-9 _ (it is a config key)");
+    }
+    const std::string name(p.name, n);
+    const std::string id = at + " ('" + name + "')";
+    if (!seen.insert(name).second)
+      throw PluginError(id + ": duplicate name; an earlier parameter has the same name");
+    std::underlying_type_t<salamander_param_type> type{};
+    std::memcpy(&type, &p.type, sizeof type);  // any bit pattern, without reading a bad enum value
+    const long long type_value = static_cast<long long>(type);
+    if (type_value < SALAMANDER_PARAM_DOUBLE || type_value > SALAMANDER_PARAM_LIST)
+      throw PluginError(id + ": type " + std::to_string(type_value) +
+                        "; expected one of 0 (double), 1 (int), 2 (bool), 3 (string), 4 (list)");
+    if (type == SALAMANDER_PARAM_DOUBLE || type == SALAMANDER_PARAM_INT || type == SALAMANDER_PARAM_LIST) {
+      if (std::isnan(p.min) || std::isnan(p.max))
+        throw PluginError(id + ": range min " + FormatDouble(p.min) + ", max " + FormatDouble(p.max) +
+                          "; expected numbers (not NaN) with min <= max");
+      if (p.min > p.max)
+        throw PluginError(id + ": range min " + FormatDouble(p.min) + " > max " + FormatDouble(p.max) +
+                          "; expected min <= max");
+    }
+    if (!p.default_value)
+      throw PluginError(id + ": default_value is NULL; expected the YAML text of the default");
+  }
+}
+
 const salamander_plugin* OpenTable(const std::string& path, void** handle) {
   CheckElfFile(path, "controller plugin '" + path + "'");
   void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -226,27 +439,38 @@ const salamander_plugin* OpenTable(const std::string& path, void** handle) {
     dlclose(h);
     throw PluginError("controller plugin '" + path + "': function table has null entries");
   }
+  try {
+    CheckParamDecls(t, "controller plugin '" + path + "'");
+  } catch (...) {
+    dlclose(h);
+    throw;
+  }
   *handle = h;
   return t;
 }
 
+// The declarations as the host keeps them: every string sanitised (names are checked already).
 std::vector<PluginParamInfo> Infos(const salamander_plugin* t) {
   std::vector<PluginParamInfo> v;
   for (size_t i = 0; i < t->num_params; ++i) {
     const auto& p = t->params[i];
-    v.push_back({p.name, TypeName(p.type), p.unit ? p.unit : "", p.default_value ? p.default_value : "",
-                 p.doc ? p.doc : "", p.min, p.max});
+    v.push_back({SanitizePluginText(p.name), TypeName(p.type), SanitizePluginText(p.unit),
+                 SanitizePluginText(p.default_value, kMaxPluginMessageBytes),
+                 SanitizePluginText(p.doc, kMaxPluginMessageBytes), p.min, p.max});
   }
   return v;
 }
 
 }  // namespace
 
-std::vector<PluginParamInfo> DescribePlugin(const std::string& path, std::string* name) {
+std::vector<PluginParamInfo> DescribePlugin(const std::string& path, std::string* name, std::string* version,
+                                            std::string* description) {
   void* h = nullptr;
   const salamander_plugin* t = OpenTable(path, &h);
   auto v = Infos(t);
-  if (name) *name = t->name;
+  if (name) *name = SanitizePluginText(t->name);
+  if (version) *version = SanitizePluginText(t->version);
+  if (description) *description = SanitizePluginText(t->description, kMaxPluginMessageBytes);
   dlclose(h);
   return v;
 }
@@ -259,6 +483,9 @@ PluginController::PluginController(const std::string& path, const ConfigNode* pa
   m.table = OpenTable(path, &m.handle);
   const salamander_plugin* t = m.table;
   const std::string who = m.Who();
+  m.name = SanitizePluginText(t->name);
+  m.version = SanitizePluginText(t->version);
+  m.infos = Infos(t);
 
   // Validate the config section against the declared parameters.
   ConfigNode section = params && !params->IsNull() ? *params : ConfigNode::LoadString("{}", "<defaults>");
@@ -354,7 +581,7 @@ PluginController::PluginController(const std::string& path, const ConfigNode* pa
     m.instance = nullptr;
     dlclose(m.handle);
     m.handle = nullptr;
-    throw PluginError(who + ": create failed: " + (err[0] ? err : "no message"));
+    throw PluginError(who + ": create failed: " + (err[0] ? SanitizePluginBuffer(err, sizeof err) : "no message"));
   }
   m.out.assign(m.num_muscles, 0.0);
 }
@@ -479,16 +706,14 @@ std::vector<std::pair<std::string, double>> PluginController::Telemetry() const 
                  return t->telemetry(inst, impl_->tel_names.data(), impl_->tel_values.data(), n);
                }));
   for (size_t i = 0; i < n; ++i)
-    if (impl_->tel_names[i]) v.emplace_back(impl_->tel_names[i], impl_->tel_values[i]);
+    if (impl_->tel_names[i]) v.emplace_back(SanitizePluginText(impl_->tel_names[i]), impl_->tel_values[i]);
   return v;
 }
 
-std::string PluginController::name() const { return impl_->table->name; }
+std::string PluginController::name() const { return impl_->name; }
 const std::string& PluginController::path() const { return impl_->path; }
-std::string PluginController::version() const {
-  return impl_->table->version ? impl_->table->version : "";
-}
-std::vector<PluginParamInfo> PluginController::params() const { return Infos(impl_->table); }
+std::string PluginController::version() const { return impl_->version; }
+std::vector<PluginParamInfo> PluginController::params() const { return impl_->infos; }
 std::string PluginController::ResolvedParamsYaml() const { return impl_->resolved_yaml; }
 
 }  // namespace salamander

@@ -2,6 +2,9 @@
 // the config fuzzers can link it alone.
 #include <dlfcn.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <climits>
 
 #include <algorithm>
 #include <cmath>
@@ -103,6 +106,21 @@ double Number(const ConfigNode& section, const std::string& key, double fallback
 
 bool ChannelPrefixChar(char c) {
   return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+// The folder a relative controller.plugin path is taken against (issue 13): the folder of the
+// config file the value was written in, absolute; "" (the current directory) for a value set on
+// the command line (--controller, --set: line 0) or written in text given in memory.
+std::string PluginBaseDir(const ConfigNode& plugin) {
+  if (plugin.line() <= 0 || !plugin.from_file()) return "";
+  const std::string dir = Dirname(plugin.file());
+  char buf[PATH_MAX];
+  if (realpath(dir.c_str(), buf)) return buf;
+  // The file was read a moment ago, so this is rare (its folder renamed meanwhile): keep the
+  // folder as written, made absolute.
+  if (!dir.empty() && dir[0] == '/') return dir;
+  if (getcwd(buf, sizeof buf)) return std::string(buf) + "/" + dir;
+  return dir;
 }
 
 TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector<std::string>& sets) {
@@ -209,6 +227,7 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   ConfigNode ctl = root["controller"];
   if (!ctl.IsMap()) ctl.Fail("key 'controller': expected a map with 'plugin'");
   c.controller = ctl.GetString("plugin", "tonic");
+  c.controller_base_dir = PluginBaseDir(ctl["plugin"]);
   // The plugin's own section is controller.<name> (name = file stem for a path).
   std::string stem = c.controller;
   if (auto s = stem.rfind('/'); s != std::string::npos) stem = stem.substr(s + 1);
