@@ -276,7 +276,7 @@ class PyTrial {
       controller_ = std::make_unique<PythonController>(controller_obj_, name);
       path = "<python>";
     } else {
-      path = ResolvePlugin(cfg.controller);
+      path = ResolveTrialPlugin(cfg);
       auto plugin = std::make_unique<PluginController>(
           path, cfg.has_controller_section ? &cfg.controller_section : nullptr, setup);
       version = plugin->version();
