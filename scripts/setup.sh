@@ -54,6 +54,13 @@ else
   echo "setup: pip install lcm into $VENV"
   "$VENV/bin/python" -m pip install --disable-pip-version-check -q --retries 2 --timeout 30 lcm
 fi
-"$VENV/bin/python" -c 'import numpy, matplotlib, lcm; lcm.EventLog' ||
-  { echo "setup: $VENV/bin/python cannot import numpy, matplotlib and lcm" >&2; exit 1; }
+# Gymnasium for salamander.gym (docs/python.md); major version 1 (its API since 0.26).
+if "$VENV/bin/python" -c 'import gymnasium, sys; sys.exit(0 if gymnasium.__version__.split(".")[0] == "1" else 1)' 2>/dev/null; then
+  echo "setup: Python venv $VENV has gymnasium"
+else
+  echo "setup: pip install gymnasium into $VENV"
+  "$VENV/bin/python" -m pip install --disable-pip-version-check -q --retries 2 --timeout 30 "gymnasium>=1.0,<2"
+fi
+"$VENV/bin/python" -c 'import numpy, matplotlib, lcm, gymnasium, pytest; lcm.EventLog' ||
+  { echo "setup: $VENV/bin/python cannot import numpy, matplotlib, lcm, gymnasium and pytest" >&2; exit 1; }
 echo "setup: done (Python venv: $VENV)"
