@@ -571,12 +571,56 @@ TEST(SnapshotResume, RejectsAnotherConfig) {
   ASSERT_EQ(r.rc, 0) << r.out;
   r = Sim("--config standing --duration 0.04 --quiet --seed 5 --resume " + Quote(snapshot));
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "was taken with another config");
+  EXPECT_CONTAINS(r.out, "salamander-sim: snapshot '" + snapshot + "' was taken with another trial config: trial config ");
+  EXPECT_CONTAINS(r.out, "(first difference: 'seed: 1' in the snapshot, 'seed: 5' in this run)");
   const std::string bogus = WorkFile("not_a_snapshot.snap");
   WriteText(bogus, "hello");
   r = Sim("--config standing --duration 0.04 --quiet --resume " + Quote(bogus));
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_CONTAINS(r.out, "is not a salamander snapshot");
+}
+
+// A snapshot taken with another model, with another controller parameter, with a flipped byte
+// or cut short: exit 1 naming the file and what is wrong (issue 13; the library cases are in
+// test_snapshot_integrity).
+TEST(SnapshotResume, RefusedSnapshotsExit1) {
+  const std::string snapshot = WorkFile("refused_0.02.snap");
+  const std::string common = "--config standing --duration 0.04 --quiet ";
+  RunResult r = Sim(common + "--snapshot-at 0.02 --snapshot " + Quote(snapshot));
+  ASSERT_EQ(r.rc, 0) << r.out;
+  r = Sim(common + "--resume " + Quote(snapshot));
+  ASSERT_EQ(r.rc, 0) << r.out;
+
+  // The model file with one value changed, at another path.
+  std::string model = ReadText(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
+  const std::string from = "foot_friction: 1.0", to = "foot_friction: 0.9";
+  ASSERT_NE(model.find(from), std::string::npos);
+  model.replace(model.find(from), from.size(), to);
+  const std::string model_file = WorkFile("refused_model.yaml");
+  WriteText(model_file, model);
+  r = Sim(common + "--model " + Quote(model_file) + " --resume " + Quote(snapshot));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "salamander-sim: snapshot '" + snapshot + "' was taken with another model: model ");
+  EXPECT_CONTAINS(r.out, "(first difference: 'foot_friction 1' in the snapshot, 'foot_friction 0.90000000000000002' in this run)");
+
+  // Another controller parameter: the trial config and the controller both differ.
+  r = Sim(common + "--set controller.tonic.flexor=0.3 --resume " + Quote(snapshot));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "was taken with another trial config and another controller: ");
+  EXPECT_CONTAINS(r.out, "plugin 'tonic' version ");
+
+  const std::string good = ReadText(snapshot);
+  const std::string bad = WorkFile("refused_damaged.snap");
+  std::string flipped = good;
+  flipped[good.size() / 2] = static_cast<char>(flipped[good.size() / 2] ^ 0x04);
+  WriteText(bad, flipped);
+  r = Sim(common + "--resume " + Quote(bad));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "salamander-sim: snapshot '" + bad + "' is corrupt: checksum ");
+  WriteText(bad, good.substr(0, good.size() - 100));
+  r = Sim(common + "--resume " + Quote(bad));
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "salamander-sim: snapshot '" + bad + "' is corrupt: the file has ");
 }
 
 // Same config and seed: the --log files are identical byte for byte (DESIGN 10b).

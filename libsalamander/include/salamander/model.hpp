@@ -35,6 +35,8 @@ struct MuscleParams {
   double alpha = 0, beta = 0, gamma = 0, delta = 0;
 };
 
+/// Every field but `source` is part of a snapshot's identity (ModelText in
+/// src/sim/snapshot_file.cpp; a new field goes there too, SnapshotIntegrity tests check).
 struct ModelParams {
   std::string source;  ///< file the model was loaded from
   std::vector<SegmentParams> segments;  ///< head .. tail0 (15)

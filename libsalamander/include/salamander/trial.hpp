@@ -113,7 +113,11 @@ struct TrialOptions {
   double realtime_factor = 0;   ///< > 0: pace the trial at this multiple of wall time
   double snapshot_at_s = -1;    ///< write a snapshot when the trial reaches this time
   std::string snapshot_path;
-  std::string resume_path;      ///< continue from a snapshot instead of the initial state
+  /// Continue from a snapshot instead of the initial state. Refused (std::runtime_error naming
+  /// the file) when it is corrupt (checksum, sizes) or was taken with another trial config,
+  /// model or controller (a plugin's name, version and resolved parameters; another
+  /// Controller's name()).
+  std::string resume_path;
   double duration_override_s = -1;
 };
 

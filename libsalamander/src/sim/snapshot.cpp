@@ -1,5 +1,6 @@
 // Snapshots of a simulation: everything the integration carries across ticks, as text with
 // hex floats, so that a resumed trial continues bit-identically.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -69,38 +70,42 @@ void Simulation::RestoreState(const std::string& text) {
     in >> word;
     if (word != key) throw std::invalid_argument(std::string("state: expected '") + key + "', found '" + word + "'");
   };
-  auto num = [&]() {
+  // finite: time, q and u (unused friction anchors are NaN).
+  auto num = [&](bool finite = false) {
     std::string t;
     in >> t;
     char* end = nullptr;
     double v = std::strtod(t.c_str(), &end);
-    if (t.empty() || *end) throw std::invalid_argument("state: bad number '" + t + "'");
+    if (t.empty() || *end || (finite && !std::isfinite(v))) throw std::invalid_argument("state: bad number '" + t + "'");
     return v;
   };
   State s = m.state;  // topology-compatible copy
   read("tick");
-  int64_t tick = 0;
+  int64_t tick = -1;
   in >> tick;
+  if (!in || tick < 0) throw std::invalid_argument("state: bad tick");
   read("time");
-  s.setTime(num());
+  s.setTime(num(true));
   read("q");
   int nq = 0;
   in >> nq;
   if (nq != s.getNQ()) throw std::invalid_argument("state: q size mismatch");
-  for (int i = 0; i < nq; ++i) s.updQ()[i] = num();
+  for (int i = 0; i < nq; ++i) s.updQ()[i] = num(true);
   read("u");
   int nu = 0;
   in >> nu;
   if (nu != s.getNU()) throw std::invalid_argument("state: u size mismatch");
-  for (int i = 0; i < nu; ++i) s.updU()[i] = num();
+  for (int i = 0; i < nu; ++i) s.updU()[i] = num(true);
   read("activations");
   size_t na = 0;
   in >> na;
   if (na != m.activations.size()) throw std::invalid_argument("state: activation count mismatch");
   for (size_t i = 0; i < na; ++i) m.activations[i] = num();
   read("held");
+  na = 0;
   in >> na;
   Vector& E = m.slots.UpdActivations(s);
+  if (na != static_cast<size_t>(E.size())) throw std::invalid_argument("state: held activation count mismatch");
   for (size_t i = 0; i < na; ++i) E[static_cast<int>(i)] = num();
   read("heading");
   m.heading = num();

@@ -3,141 +3,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "salamander/files.hpp"
 #include "salamander/plugin_loader.hpp"
+#include "sim/snapshot_file.hpp"
 
 namespace salamander {
 
 const char* LibraryVersion() { return SALAMANDER_VERSION; }
 
 namespace {
-
-// Binary snapshot: magic, then length-prefixed blocks.
-void PutBlock(std::ostream& o, const std::string& bytes) {
-  const uint64_t n = bytes.size();
-  o.write(reinterpret_cast<const char*>(&n), sizeof n);
-  o.write(bytes.data(), static_cast<std::streamsize>(n));
-}
-std::string GetBlock(std::istream& in, const std::string& path) {
-  uint64_t n = 0;
-  in.read(reinterpret_cast<char*>(&n), sizeof n);
-  if (!in || n > (1ull << 32)) throw std::runtime_error("snapshot '" + path + "' is truncated or corrupt");
-  std::string s(n, '\0');
-  in.read(&s[0], static_cast<std::streamsize>(n));
-  if (!in) throw std::runtime_error("snapshot '" + path + "' is truncated");
-  return s;
-}
-
-template <class T>
-void Put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-}
-template <class T>
-T Get(const std::string& in, size_t& pos) {
-  if (pos + sizeof(T) > in.size()) throw std::runtime_error("snapshot samples truncated");
-  T v;
-  std::memcpy(&v, in.data() + pos, sizeof v);
-  pos += sizeof v;
-  return v;
-}
-void PutVec(std::string& out, const std::vector<double>& v) {
-  Put<uint64_t>(out, v.size());
-  for (double d : v) Put(out, d);
-}
-std::vector<double> GetVec(const std::string& in, size_t& pos) {
-  const uint64_t n = Get<uint64_t>(in, pos);
-  if (n > in.size()) throw std::runtime_error("snapshot samples corrupt");
-  std::vector<double> v(n);
-  for (auto& d : v) d = Get<double>(in, pos);
-  return v;
-}
-
-std::string PackSamples(const std::vector<Sample>& samples) {
-  std::string out;
-  Put<uint64_t>(out, samples.size());
-  for (const Sample& s : samples) {
-    Put(out, s.utime);
-    Put(out, s.time_s);
-    Put<uint64_t>(out, s.segments.size());
-    for (const auto& p : s.segments) {
-      for (double d : p.position_m) Put(out, d);
-      for (double d : p.quaternion) Put(out, d);
-    }
-    PutVec(out, s.joint_angle_rad);
-    PutVec(out, s.joint_rate_rad_s);
-    for (double d : s.com_m) Put(out, d);
-    for (double d : s.com_velocity_m_s) Put(out, d);
-    Put(out, s.heading_rad);
-    PutVec(out, s.trunk_dorsal_z);
-    Put(out, s.lowest_body_z_m);
-    for (double d : s.foot_force_N) Put(out, d);
-    for (const auto& p : s.foot_position_m)
-      for (double d : p) Put(out, d);
-    for (uint8_t b : s.foot_down) Put(out, b);
-    PutVec(out, s.activation);
-    Put(out, s.muscle_work_J);
-    Put(out, s.kinetic_energy_J);
-    PutVec(out, s.body_contact_force_N);
-    Put<uint64_t>(out, s.body_touching.size());
-    for (uint8_t t : s.body_touching) Put(out, t);
-    PutVec(out, s.immersion);
-    Put(out, s.gait_period_s);
-    Put(out, s.drive);
-    Put(out, s.drive_threshold);
-  }
-  return out;
-}
-
-std::vector<Sample> UnpackSamples(const std::string& in) {
-  size_t pos = 0;
-  const uint64_t n = Get<uint64_t>(in, pos);
-  std::vector<Sample> out;
-  for (uint64_t i = 0; i < n; ++i) {
-    Sample s;
-    s.utime = Get<int64_t>(in, pos);
-    s.time_s = Get<double>(in, pos);
-    s.segments.resize(Get<uint64_t>(in, pos));
-    for (auto& p : s.segments) {
-      for (double& d : p.position_m) d = Get<double>(in, pos);
-      for (double& d : p.quaternion) d = Get<double>(in, pos);
-    }
-    s.joint_angle_rad = GetVec(in, pos);
-    s.joint_rate_rad_s = GetVec(in, pos);
-    for (double& d : s.com_m) d = Get<double>(in, pos);
-    for (double& d : s.com_velocity_m_s) d = Get<double>(in, pos);
-    s.heading_rad = Get<double>(in, pos);
-    s.trunk_dorsal_z = GetVec(in, pos);
-    s.lowest_body_z_m = Get<double>(in, pos);
-    for (double& d : s.foot_force_N) d = Get<double>(in, pos);
-    for (auto& p : s.foot_position_m)
-      for (double& d : p) d = Get<double>(in, pos);
-    for (uint8_t& b : s.foot_down) b = Get<uint8_t>(in, pos);
-    s.activation = GetVec(in, pos);
-    s.muscle_work_J = Get<double>(in, pos);
-    s.kinetic_energy_J = Get<double>(in, pos);
-    s.body_contact_force_N = GetVec(in, pos);
-    const uint64_t touching = Get<uint64_t>(in, pos);
-    if (touching > in.size()) throw std::runtime_error("snapshot samples corrupt");
-    s.body_touching.resize(touching);
-    for (uint8_t& t : s.body_touching) t = Get<uint8_t>(in, pos);
-    s.immersion = GetVec(in, pos);
-    s.gait_period_s = Get<double>(in, pos);
-    s.drive = Get<double>(in, pos);
-    s.drive_threshold = Get<double>(in, pos);
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
-// Format 2 (0.2): the samples carry the sample_extra_t fields. Format 1 (0.1) is refused by name.
-// 0.2 is unreleased: the format may still grow within it (DESIGN 17: one bump for 0.2).
-constexpr const char* kSnapshotMagic = "salamander-snapshot-2";
-constexpr const char* kSnapshotMagicV1 = "salamander-snapshot-1";
 
 double FrequencyOf(const std::vector<std::pair<std::string, double>>& tel) {
   for (const auto& kv : tel)
@@ -221,25 +97,23 @@ struct Trial::Impl {
     }
   }
 
-  void Resume() {
-    std::ifstream in(options.resume_path, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot open snapshot '" + options.resume_path + "'");
-    std::string magic(std::strlen(kSnapshotMagic), '\0');
-    in.read(&magic[0], static_cast<std::streamsize>(magic.size()));
-    if (magic == kSnapshotMagicV1)
-      throw std::runtime_error("snapshot '" + options.resume_path + "' has format 1 (salamander 0.1); salamander " +
-                               std::string(LibraryVersion()) + " reads format 2: rerun the trial with --snapshot "
-                               "to make a new one");
-    if (magic != kSnapshotMagic)
-      throw std::runtime_error("'" + options.resume_path + "' is not a salamander snapshot");
-    const std::string hash = GetBlock(in, options.resume_path);
-    if (hash != HashText(config.root.Dump()))
-      throw std::runtime_error("snapshot '" + options.resume_path +
-                               "' was taken with another config (hash " + hash + ")");
-    sim.RestoreState(GetBlock(in, options.resume_path));
-    const std::string cs = GetBlock(in, options.resume_path);
-    controller.RestoreState(std::vector<uint8_t>(cs.begin(), cs.end()));
-    r.samples = UnpackSamples(GetBlock(in, options.resume_path));
+  // Continues from a snapshot already read and checked against this run's identity
+  // (snapshot::ReadFile, CheckIdentity): what remains to check needs the simulation.
+  void Resume(snapshot::Contents snap) {
+    const std::string& path = options.resume_path;
+    try {
+      sim.RestoreState(snap.state);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("snapshot '" + path + "' is corrupt: state block: " + e.what());
+    }
+    snapshot::CheckSampleShape(snap.samples, sim.CurrentSample(), path);
+    try {
+      controller.RestoreState(snap.controller_state);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("snapshot '" + path + "': controller '" + controller.name() +
+                               "' refused its saved state: " + e.what());
+    }
+    r.samples = std::move(snap.samples);
     tel = controller.Telemetry();
     if (snapshot_tick >= 0 && snapshot_tick <= sim.tick())
       throw std::invalid_argument("snapshot time " + std::to_string(options.snapshot_at_s) +
@@ -247,14 +121,10 @@ struct Trial::Impl {
   }
 
   void WriteSnapshot() {
-    std::ostringstream out(std::ios::binary);
-    out.write(kSnapshotMagic, static_cast<std::streamsize>(std::strlen(kSnapshotMagic)));
-    PutBlock(out, HashText(config.root.Dump()));
-    PutBlock(out, sim.SaveState());
-    auto cs = controller.SaveState();
-    PutBlock(out, std::string(cs.begin(), cs.end()));
-    PutBlock(out, PackSamples(r.samples));
-    WriteFileAtomically(options.snapshot_path, out.str(), "snapshot");
+    WriteFileAtomically(options.snapshot_path,
+                        snapshot::Encode(snapshot::IdentityOf(config, model, controller), sim.SaveState(),
+                                         controller.SaveState(), r.samples),
+                        "snapshot");
   }
 
   // Checks activations (from the controller or the caller) and applies them.
@@ -362,8 +232,15 @@ struct Trial::Impl {
   }
 };
 
-Trial::Trial(const TrialConfig& config, const ModelParams& model, Controller& controller, TrialOptions options)
-    : impl_(std::make_unique<Impl>(config, model, controller, std::move(options))) {
+Trial::Trial(const TrialConfig& config, const ModelParams& model, Controller& controller, TrialOptions options) {
+  // A snapshot to resume is read and checked (checksum, bounds, identity) before the
+  // simulation is built: a refused one costs a file read.
+  snapshot::Contents resumed;
+  if (!options.resume_path.empty()) {
+    resumed = snapshot::ReadFile(options.resume_path);
+    snapshot::CheckIdentity(resumed.identity, snapshot::IdentityOf(config, model, controller), options.resume_path);
+  }
+  impl_ = std::make_unique<Impl>(config, model, controller, std::move(options));
   Impl& m = *impl_;
   const TrialOptions& o = m.options;
   m.r.foot_down_threshold_N = m.sim.foot_down_threshold_N();
@@ -390,7 +267,7 @@ Trial::Trial(const TrialConfig& config, const ModelParams& model, Controller& co
     throw std::invalid_argument("snapshot time " + std::to_string(o.snapshot_at_s) +
                                 " s is before the end of the first control step");
   if (!o.resume_path.empty())
-    m.Resume();
+    m.Resume(std::move(resumed));
   else
     m.Record();
   m.act.assign(m.sim.num_muscles(), 0.0);
