@@ -52,7 +52,7 @@ Runs one trial of the salamander model and prints a summary.
   --realtime R           pace the trial at R x wall time (for live viewing)
   --snapshot-at T        at simulated time T (within the trial) write a snapshot to --snapshot FILE
   --snapshot FILE
-  --resume FILE          continue a trial from a snapshot (same config and options)
+  --resume FILE          continue a trial from a snapshot (same config, model and controller)
   --print-config         print the resolved config (trial, plugin parameters, model) and exit
   --list-plugins         list the controller plugins found, with the search path
   --describe-plugin NAME|PATH  print a plugin's declared parameters (name, type, unit,
@@ -98,6 +98,9 @@ With semi_explicit_euler2 (the default), rk3, rk_merson and verlet the resumed t
 bit-identical to the uninterrupted one. With cpodes (internal BDF history that is not saved)
 and with the cpg plugin's default CVODE mode (restart_each_tick: false) it agrees only to the
 integrators' accuracy.
+A snapshot taken with another trial config, model or controller (plugin name, version,
+parameters), or a damaged or cut-short file (size field and checksum), is refused naming
+what differs (exit 1).
 
 Plugin crashes: a plugin that crashes (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT), calls exit()
 or hangs inside one of its calls ends the run with a message naming the plugin, its path, the
