@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(salamander VERSION 0.1.0
+project(salamander VERSION 0.2.0
         DESCRIPTION "Neuromechanical simulation of the salamander Pleurodeles waltl"
         LANGUAGES C CXX)
 

@@ -117,7 +117,8 @@ TEST(PluginLoad, WrongAbiVersion) {
   const std::string msg = Load(Broken("wrong_abi"));
   EXPECT_CONTAINS(msg, "'" + Broken("wrong_abi") + "'");
   EXPECT_CONTAINS(msg, "plugin ABI version 99");
-  EXPECT_CONTAINS(msg, "this host expects " + std::to_string(SALAMANDER_PLUGIN_ABI_VERSION));
+  EXPECT_CONTAINS(msg, "this host loads versions " + std::to_string(SALAMANDER_PLUGIN_ABI_VERSION_MIN) + " to " +
+                           std::to_string(SALAMANDER_PLUGIN_ABI_VERSION));
   // Describing it fails the same way.
   EXPECT_CONTAINS(What<PluginError>([&] { DescribePlugin(Broken("wrong_abi")); }), "plugin ABI version 99");
 }
@@ -581,6 +582,59 @@ TEST(PluginHost, AbsurdCountsAreThePluginsFailure) {
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_CONTAINS(r.out, "controller_failed");
   EXPECT_CONTAINS(r.out, "telemetry() reports 1152921504606846976 values");
+  // A snapshot asks for the state: the same failure, by name, and no snapshot file.
+  const std::string snap = WorkFile("huge_state.snapshot");
+  const RunResult s = Sim("--config standing --duration 0.1 --quiet --controller " + Quote(Broken("huge_state")) +
+                          " --snapshot-at 0.05 --snapshot " + Quote(snap));
+  EXPECT_EQ(s.rc, 2) << s.out;
+  EXPECT_CONTAINS(s.out, "controller_failed");
+  EXPECT_CONTAINS(s.out, "controller plugin '" + Broken("huge_state") +
+                             "': state_size() reports 1152921504606846976 bytes; a controller's state may have at most");
+  EXPECT_FALSE(std::filesystem::exists(snap));
+}
+
+// --- plugin ABI 2 (issue 14): the gait declared, ABI-1 plugins still loaded ----------------------
+
+TEST(PluginAbi, Abi1PluginsStillLoadAndRun) {
+  const TrialConfig cfg = LoadTrialConfigString(
+      "trial: {environment: ground, duration_s: 0.1, seed: 1}\ncontroller:\n  plugin: " + Broken("abi1") + "\n",
+      "abi1.yaml");
+  const ModelParams model = LoadModelFile(FindConfigFile("model/salamander"));
+  PluginController c(ResolveTrialPlugin(cfg), nullptr, ModelSetup());
+  EXPECT_EQ(c.abi_version(), 1u);
+  EXPECT_EQ(c.name(), "abi1");
+  // Its gait period comes from its "frequency_Hz" telemetry value, the ABI-1 convention.
+  EXPECT_EQ(c.Gait().period_s, 1.0 / 1.25);
+  // It runs: its step() refuses sensors in any layout but ABI 1's.
+  const TrialResult r = RunTrial(cfg, model, c);
+  EXPECT_EQ(r.status, "ok") << r.diagnosis;
+  ASSERT_EQ(r.samples.size(), 21u);
+  for (const Sample& s : r.samples) EXPECT_EQ(s.gait_period_s, 0.8);
+}
+
+TEST(PluginAbi, Abi2PluginsDeclareTheirGait) {
+  const ModelParams model = LoadModelFile(FindConfigFile("model/salamander"));
+  {
+    const TrialConfig cfg = LoadTrialConfig(FindConfigFile("walking"), {"trial.duration_s=0.02"});
+    PluginController c(ResolveTrialPlugin(cfg), &cfg.controller_section, ModelSetup());
+    EXPECT_EQ(c.abi_version(), 2u);
+    const ControllerGait g = c.Gait();
+    EXPECT_EQ(g.period_s, 0.5);  // the paper's 2 Hz
+    EXPECT_EQ(g.drive, 0.0);
+    const TrialResult r = RunTrial(cfg, model, c);
+    EXPECT_EQ(r.samples.back().gait_period_s, 0.5);
+  }
+  {
+    const TrialConfig cfg = LoadTrialConfig(FindConfigFile("cpg-walking"), {"trial.duration_s=0.02"});
+    PluginController c(ResolveTrialPlugin(cfg), &cfg.controller_section, ModelSetup());
+    const TrialResult r = RunTrial(cfg, model, c);
+    ASSERT_EQ(r.status, "ok") << r.diagnosis;
+    const Sample& s = r.samples.back();
+    EXPECT_GT(s.drive, 0.0);
+    EXPECT_EQ(s.drive_threshold, 3.0);  // limb_d_high's default: above it the limbs stop
+    EXPECT_LT(s.drive, s.drive_threshold);  // walking
+    EXPECT_GT(s.gait_period_s, 0.0);
+  }
 }
 
 }  // namespace

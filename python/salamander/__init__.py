@@ -23,7 +23,7 @@ del _module
 
 # The bindings (salamander._core, a compiled module) load on first use of one of their names, so
 # that reading logs (salamander.log) never needs them.
-_CORE_NAMES = ("Trial", "ConfigError", "PluginError", "ControllerError", "TelemetryError",
+_CORE_NAMES = ("Trial", "STATUSES", "ConfigError", "PluginError", "ControllerError", "TelemetryError",
                "DivergenceError")
 __all__ += list(_CORE_NAMES)
 

@@ -36,8 +36,9 @@ import gymnasium
 from gymnasium import spaces
 
 import salamander
+import salamander.log
 
-_FAILED = ("fell", "diverged", "controller_failed", "telemetry_failed", "interrupted")
+_FAILED = tuple(s for s in salamander.log.END_STATUSES if s != "ok")
 
 
 class SalamanderEnv(gymnasium.Env):

@@ -15,7 +15,7 @@ Example::
     log.com_m             # (N, 3)
     log.joint_angle_rad   # (N, J), columns named by log.joint_names
     log.foot_down         # (N, 4) bool, limbs lf, rf, lh, rh
-    log.end_status        # "ok", "fell", "diverged", "controller_failed", "interrupted" or "" (no end)
+    log.end_status        # one of END_STATUSES, or "" (no end)
 
 Events are read with ``lcm.EventLog`` of the ``lcm`` module (PyPI wheel ``lcm``, installed in
 the venv that scripts/setup.sh makes) when it is importable. Otherwise, as a documented
@@ -53,8 +53,10 @@ __all__ = ["read", "check_framing", "Framing", "TelemetryLog", "LogError", "LogC
 DEFAULT_PREFIX = "SAL_"
 #: Order of the four feet in every (N, 4, ...) array.
 LIMB_NAMES = ("lf", "rf", "lh", "rh")
-#: Possible values of TelemetryLog.end_status when the log has a TRIAL_END.
-END_STATUSES = ("ok", "fell", "diverged", "controller_failed", "interrupted")
+#: Possible values of TelemetryLog.end_status when the log has a TRIAL_END: the trial statuses
+#: of the C++ library (salamander::TrialStatus), in its order; salamander.STATUSES (the bindings)
+#: must equal it (test python_bindings).
+END_STATUSES = ("ok", "fell", "diverged", "controller_failed", "interrupted", "telemetry_failed")
 #: Channel suffixes (the full channel is prefix + suffix) and their message types.
 CHANNELS = {
     "BODY_STATE": body_state_t,

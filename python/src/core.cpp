@@ -307,6 +307,10 @@ class PyTrial {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "libsalamander's Trial for Python (see docs/python.md)";
   m.attr("__version__") = LibraryVersion();
+  // The trial statuses, in salamander::TrialStatus order (salamander.log.END_STATUSES equals it).
+  py::tuple statuses(AllTrialStatuses().size());
+  for (size_t i = 0; i < AllTrialStatuses().size(); ++i) statuses[i] = StatusName(AllTrialStatuses()[i]);
+  m.attr("STATUSES") = statuses;
 
   static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
   static py::exception<PluginError> plugin_error(m, "PluginError", PyExc_RuntimeError);

@@ -7,7 +7,7 @@ set(SALAMANDER_BROKEN_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/broken)
 set(SALAMANDER_BROKEN_PLUGINS
   no_entry wrong_abi short_struct create_fails params
   step_throws raw_throws step_error step_nan step_range step_count step_hangs telemetry_throws
-  step_crash create_hangs huge_counts)
+  step_crash create_hangs huge_counts huge_state abi1)
 foreach(_p ${SALAMANDER_BROKEN_PLUGINS})
   salamander_add_plugin(broken_${_p}
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/${_p}.cpp

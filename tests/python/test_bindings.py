@@ -171,6 +171,11 @@ def test_cpp_errors_arrive_as_python_exceptions_with_the_same_text():
         salamander.Trial("standing", controller=3)
 
 
+def test_one_list_of_statuses():
+    assert salamander.STATUSES == salamander.log.END_STATUSES
+    assert salamander.STATUSES[0] == "ok" and len(set(salamander.STATUSES)) == 6
+
+
 def test_arrays_are_copies():
     t = salamander.Trial("standing", duration_s=0.02)
     s = t.state()

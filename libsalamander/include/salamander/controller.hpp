@@ -28,6 +28,13 @@ struct ControllerSetup {
   uint64_t seed = 0;                      ///< trial seed
 };
 
+/// What a controller declares about its gait at the current time; 0 means "none".
+struct ControllerGait {
+  double period_s = 0;         ///< the gait's cycle period, s: metrics cut cycles by it
+  double drive = 0;            ///< descending drive (CPG), in the controller's own units
+  double drive_threshold = 0;  ///< the drive above which the controller swims instead of walking
+};
+
 /// A controller turns a sensor snapshot into one activation per muscle, E in [0, 1].
 /// Step() is called once per control step; activations are held for that step.
 class Controller {
@@ -44,6 +51,8 @@ class Controller {
   virtual void RestoreState(const std::vector<uint8_t>& state) { (void)state; }
   /// Named internal values for telemetry (e.g. CPG phases); may be empty.
   virtual std::vector<std::pair<std::string, double>> Telemetry() const { return {}; }
+  /// The gait now (read at every recorded sample): its period, and a CPG's drive.
+  virtual ControllerGait Gait() const { return {}; }
   /// A short name for records.
   virtual std::string name() const { return "custom"; }
 };

@@ -148,6 +148,14 @@ struct Table {
       static_cast<Instance*>(p)->controller->RestoreState(std::vector<uint8_t>(buf, buf + size));
     });
   }
+  static int Gait(void* p, salamander_gait* out, char* err, size_t n) {
+    return Guard(err, n, [&] {
+      const ControllerGait g = static_cast<Instance*>(p)->controller->Gait();
+      out->period_s = g.period_s;
+      out->drive = g.drive;
+      out->drive_threshold = g.drive_threshold;
+    });
+  }
   static size_t Telemetry(void* p, const char** names, double* values, size_t cap) {
     auto* inst = static_cast<Instance*>(p);
     try {
@@ -174,6 +182,6 @@ struct Table {
         SALAMANDER_PLUGIN_ABI_VERSION, (uint32_t)sizeof(salamander_plugin), NAME, VERSION,   \
         DESCRIPTION, sizeof(PARAMS) / sizeof(PARAMS[0]), PARAMS, &Tbl::Create, &Tbl::Destroy, \
         &Tbl::Reset, &Tbl::Step, &Tbl::StateSize, &Tbl::SaveState, &Tbl::RestoreState,       \
-        &Tbl::Telemetry};                                                                    \
+        &Tbl::Telemetry, &Tbl::Gait};                                                        \
     return &table;                                                                           \
   }

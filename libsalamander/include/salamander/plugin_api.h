@@ -4,9 +4,16 @@
  *
  *     const salamander_plugin* salamander_plugin_entry(void);
  *
- * The table it returns is checked by the host: abi_version must equal
- * SALAMANDER_PLUGIN_ABI_VERSION and struct_size must be at least sizeof(salamander_plugin)
- * of this header. Within one major version of libsalamander fields are only appended.
+ * The table it returns is checked by the host: abi_version must be one the host loads
+ * (SALAMANDER_PLUGIN_ABI_VERSION_MIN to SALAMANDER_PLUGIN_ABI_VERSION) and struct_size must
+ * cover that version's table. Within one major version of libsalamander fields are only
+ * appended, to the table and to the sensors.
+ *
+ * ABI 2 (libsalamander 0.2) over ABI 1: the sensors struct starts with its own size
+ * (struct_size), so later sensors can be appended without another break, and the table gains
+ * gait(): the controller declares its gait period and drive. A host hands an ABI-1 plugin the
+ * ABI-1 sensors (salamander_sensors_v1) and reads its gait period, as before, from a telemetry
+ * value named "frequency_Hz".
  * No C++ exception may cross this boundary: every function returns a status code and writes
  * a message into the caller's error buffer (see salamander/plugin.hpp for a helper).
  */
@@ -20,7 +27,8 @@
 extern "C" {
 #endif
 
-#define SALAMANDER_PLUGIN_ABI_VERSION 1u
+#define SALAMANDER_PLUGIN_ABI_VERSION 2u
+#define SALAMANDER_PLUGIN_ABI_VERSION_MIN 1u
 #define SALAMANDER_PLUGIN_ENTRY_SYMBOL "salamander_plugin_entry"
 
 /* Status codes returned by plugin functions. */
@@ -67,8 +75,10 @@ typedef struct salamander_create_args {
   const salamander_param_value* params; /* every declared parameter, defaults filled in */
 } salamander_create_args;
 
-/* What the controller senses at each control tick (SI units). */
+/* What the controller senses at each control tick (SI units). A plugin reads a field appended
+ * after its own ABI's fields only if struct_size covers it. */
 typedef struct salamander_sensors {
+  uint32_t struct_size; /* sizeof(salamander_sensors) as the host was compiled (ABI 2) */
   double time_s;
   size_t num_joints;
   const double* joint_angle_rad;
@@ -79,6 +89,27 @@ typedef struct salamander_sensors {
   double foot_force_N[4]; /* lf, rf, lh, rh */
   uint8_t foot_down[4];
 } salamander_sensors;
+
+/* The sensors of ABI 1 (no struct_size), handed to ABI-1 plugins. */
+typedef struct salamander_sensors_v1 {
+  double time_s;
+  size_t num_joints;
+  const double* joint_angle_rad;
+  const double* joint_rate_rad_s;
+  double com_m[3];
+  double com_velocity_m_s[3];
+  double heading_rad;
+  double foot_force_N[4];
+  uint8_t foot_down[4];
+} salamander_sensors_v1;
+
+/* The controller's gait now (ABI 2). Zero means "none": a standing controller has no period; a
+ * prescribed pattern has no drive. */
+typedef struct salamander_gait {
+  double period_s;        /* the gait's cycle period, s (metrics cut cycles by it) */
+  double drive;           /* descending drive of a CPG, in its own units */
+  double drive_threshold; /* the drive above which it swims instead of walking */
+} salamander_gait;
 
 typedef struct salamander_plugin {
   uint32_t abi_version; /* SALAMANDER_PLUGIN_ABI_VERSION */
@@ -103,7 +134,12 @@ typedef struct salamander_plugin {
   /* Optional (may be NULL): named internal values for telemetry. Returns how many values the
    * plugin has; writes at most capacity of them. Names stay valid until destroy(). */
   size_t (*telemetry)(void* instance, const char** names, double* values, size_t capacity);
+  /* ABI 2. Optional (may be NULL: no gait declared): fills *gait for the current time. */
+  int (*gait)(void* instance, salamander_gait* gait, char* err, size_t err_size);
 } salamander_plugin;
+
+/* The size of an ABI-1 table: every field up to telemetry. */
+#define SALAMANDER_PLUGIN_V1_STRUCT_SIZE (offsetof(salamander_plugin, telemetry) + sizeof(void*))
 
 typedef const salamander_plugin* (*salamander_plugin_entry_fn)(void);
 

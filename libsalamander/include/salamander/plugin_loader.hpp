@@ -107,7 +107,12 @@ class PluginController : public Controller {
   std::vector<uint8_t> SaveState() const override;
   void RestoreState(const std::vector<uint8_t>& state) override;
   std::vector<std::pair<std::string, double>> Telemetry() const override;
+  /// ABI 2: the plugin's gait() (zeros if it has none); ABI 1: the period from its
+  /// "frequency_Hz" telemetry value, the convention before ABI 2.
+  ControllerGait Gait() const override;
   std::string name() const override;
+  /// The plugin's ABI version (1 or 2).
+  uint32_t abi_version() const;
 
   const std::string& path() const;
   std::string version() const;

@@ -125,9 +125,25 @@ struct TrialOptions {
   double duration_override_s = -1;
 };
 
+/// How a trial ended. One enum with one string form (StatusName), used by the summary, the
+/// log's TRIAL_END, the bindings (salamander.STATUSES), salamander.log and the docs.
+enum class TrialStatus {
+  kOk,                ///< "ok": ran to its duration
+  kFell,              ///< "fell": a trunk segment tilted past 90 deg (a result: the software worked)
+  kDiverged,          ///< "diverged": a numerical fault
+  kControllerFailed,  ///< "controller_failed": the controller threw or returned bad activations
+  kInterrupted,       ///< "interrupted": the stop flag (SIGINT/SIGTERM)
+  kTelemetryFailed,   ///< "telemetry_failed": an observer (the log, LCM) failed
+};
+const char* StatusName(TrialStatus status);
+/// Every status, ok first.
+const std::vector<TrialStatus>& AllTrialStatuses();
+/// The status called `name` (StatusName); false if there is none.
+bool ParseTrialStatus(const std::string& name, TrialStatus* status);
+
 struct TrialResult {
-  /// ok | fell (a trunk segment tilted past 90 deg: the trial ended, the software worked) |
-  /// diverged (a numerical fault) | controller_failed | interrupted | telemetry_failed
+  TrialStatus outcome = TrialStatus::kOk;
+  /// StatusName(outcome).
   std::string status = "ok";
   std::string diagnosis;
   double sim_time_s = 0;
@@ -203,6 +219,9 @@ TrialResult RunTrial(const TrialConfig& config, const ModelParams& model, Contro
 /// parameters) — the one definition used by the simulator and by log analysis.
 MetricsOptions TrialMetricsOptions(const TrialConfig& config, const ModelParams& model,
                                    double controller_frequency_hz);
+/// Same from the controller's declared gait period (ControllerGait::period_s; 0: none).
+MetricsOptions TrialMetricsOptionsForPeriod(const TrialConfig& config, const ModelParams& model,
+                                            double gait_period_s);
 
 /// The library's version (project(VERSION)).
 const char* LibraryVersion();

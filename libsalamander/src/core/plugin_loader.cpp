@@ -281,6 +281,7 @@ struct PluginController::Impl {
   // The plugin's strings as the host keeps them: sanitised copies (issue 13).
   std::string name, version;
   std::vector<PluginParamInfo> infos;
+  uint32_t abi = SALAMANDER_PLUGIN_ABI_VERSION;  // the plugin's: sensors layout, gait()
 
   std::string Who() const { return "controller plugin '" + path + "'"; }
   [[noreturn]] void Fail(const std::string& what, double t) const {
@@ -424,20 +425,22 @@ const salamander_plugin* OpenTable(const std::string& path, void** handle) {
   }
   // Read what the messages need before dlclose() unmaps the table.
   const uint32_t abi_version = t->abi_version;
-  if (abi_version != SALAMANDER_PLUGIN_ABI_VERSION) {
+  if (abi_version < SALAMANDER_PLUGIN_ABI_VERSION_MIN || abi_version > SALAMANDER_PLUGIN_ABI_VERSION) {
     dlclose(h);
     throw PluginError("controller plugin '" + path + "': plugin ABI version " +
-                      std::to_string(abi_version) + ", this host expects " +
+                      std::to_string(abi_version) + ", this host loads versions " +
+                      std::to_string(SALAMANDER_PLUGIN_ABI_VERSION_MIN) + " to " +
                       std::to_string(SALAMANDER_PLUGIN_ABI_VERSION) +
                       "; rebuild the plugin against this libsalamander");
   }
+  // Each ABI's table is the previous one with fields appended.
+  const size_t needed = abi_version == 1 ? SALAMANDER_PLUGIN_V1_STRUCT_SIZE : sizeof(salamander_plugin);
   const uint32_t struct_size = t->struct_size;
-  if (struct_size < sizeof(salamander_plugin)) {
+  if (struct_size < needed) {
     dlclose(h);
     throw PluginError("controller plugin '" + path + "': function table is " +
-                      std::to_string(struct_size) + " bytes, expected at least " +
-                      std::to_string(sizeof(salamander_plugin)) +
-                      "; rebuild the plugin against this libsalamander");
+                      std::to_string(struct_size) + " bytes, expected at least " + std::to_string(needed) +
+                      " for ABI " + std::to_string(abi_version) + "; rebuild the plugin against this libsalamander");
   }
   if (!t->name || !t->create || !t->destroy || !t->step || !t->reset || !t->state_size ||
       !t->save_state || !t->restore_state || (t->num_params && !t->params)) {
@@ -488,6 +491,7 @@ PluginController::PluginController(const std::string& path, const ConfigNode* pa
   m.table = OpenTable(path, &m.handle);
   const salamander_plugin* t = m.table;
   const std::string who = m.Who();
+  m.abi = t->abi_version;
   m.name = SanitizePluginText(t->name);
   m.version = SanitizePluginText(t->version);
   m.infos = Infos(t);
@@ -614,6 +618,7 @@ void PluginController::Step(const Sensors& s, std::vector<double>& activations) 
   if (s.joint_angle_rad.size() != m.num_joints || s.joint_rate_rad_s.size() != m.num_joints)
     m.Fail("sensor snapshot has the wrong number of joints", s.time_s);
   salamander_sensors in{};
+  in.struct_size = static_cast<uint32_t>(sizeof in);
   in.time_s = s.time_s;
   in.num_joints = m.num_joints;
   in.joint_angle_rad = s.joint_angle_rad.data();
@@ -633,7 +638,23 @@ void PluginController::Step(const Sensors& s, std::vector<double>& activations) 
   std::fill(m.out.begin(), m.out.end(), std::nan(""));
   try {
     internal::PluginCall call(m.site, "step", s.time_s);
-    rc = m.table->step(m.instance, &in, m.out.data(), m.num_muscles, err, sizeof err);
+    if (m.abi == 1) {
+      // ABI 1: the same fields without struct_size.
+      salamander_sensors_v1 v1{};
+      v1.time_s = in.time_s;
+      v1.num_joints = in.num_joints;
+      v1.joint_angle_rad = in.joint_angle_rad;
+      v1.joint_rate_rad_s = in.joint_rate_rad_s;
+      std::memcpy(v1.com_m, in.com_m, sizeof v1.com_m);
+      std::memcpy(v1.com_velocity_m_s, in.com_velocity_m_s, sizeof v1.com_velocity_m_s);
+      v1.heading_rad = in.heading_rad;
+      std::memcpy(v1.foot_force_N, in.foot_force_N, sizeof v1.foot_force_N);
+      std::memcpy(v1.foot_down, in.foot_down, sizeof v1.foot_down);
+      rc = m.table->step(m.instance, reinterpret_cast<const salamander_sensors*>(&v1), m.out.data(), m.num_muscles,
+                         err, sizeof err);
+    } else {
+      rc = m.table->step(m.instance, &in, m.out.data(), m.num_muscles, err, sizeof err);
+    }
   } catch (const std::exception& e) {
     m.Fail("step threw an exception across the C boundary: " + SanitizePluginText(e.what(), kMaxPluginMessageBytes),
            s.time_s);
@@ -730,6 +751,36 @@ std::vector<std::pair<std::string, double>> PluginController::Telemetry() const 
     if (impl_->tel_names[i]) v.emplace_back(SanitizePluginText(impl_->tel_names[i]), impl_->tel_values[i]);
   return v;
 }
+
+ControllerGait PluginController::Gait() const {
+  ControllerGait g;
+  const auto* t = impl_->table;
+  void* inst = impl_->instance;
+  if (impl_->abi == 1) {
+    // ABI 1 had no gait(): its convention was a telemetry value named "frequency_Hz".
+    for (const auto& kv : Telemetry())
+      if (kv.first == "frequency_Hz" && kv.second > 0) g.period_s = 1.0 / kv.second;
+    return g;
+  }
+  if (!t->gait) return g;
+  salamander_gait out{};
+  char err[1024] = {0};
+  if (Guarded(*impl_, "gait", [&] { return t->gait(inst, &out, err, sizeof err); }) != SALAMANDER_OK)
+    throw ControllerError(impl_->Who() + ": gait failed: " + SanitizePluginBuffer(err, sizeof err));
+  if (!(std::isfinite(out.period_s) && out.period_s >= 0) || !std::isfinite(out.drive) ||
+      !(std::isfinite(out.drive_threshold) && out.drive_threshold >= 0)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "gait() returned period %g s, drive %g, threshold %g; expected a period >= 0 "
+                  "and finite drive and threshold >= 0", out.period_s, out.drive, out.drive_threshold);
+    throw ControllerError(impl_->Who() + ": " + buf);
+  }
+  g.period_s = out.period_s;
+  g.drive = out.drive;
+  g.drive_threshold = out.drive_threshold;
+  return g;
+}
+
+uint32_t PluginController::abi_version() const { return impl_->abi; }
 
 std::string PluginController::name() const { return impl_->name; }
 const std::string& PluginController::path() const { return impl_->path; }

@@ -13,19 +13,41 @@ namespace salamander {
 
 const char* LibraryVersion() { return SALAMANDER_VERSION; }
 
-namespace {
-
-double FrequencyOf(const std::vector<std::pair<std::string, double>>& tel) {
-  for (const auto& kv : tel)
-    if (kv.first == "frequency_Hz") return kv.second;
-  return 0;
+const char* StatusName(TrialStatus s) {
+  switch (s) {
+    case TrialStatus::kOk: return "ok";
+    case TrialStatus::kFell: return "fell";
+    case TrialStatus::kDiverged: return "diverged";
+    case TrialStatus::kControllerFailed: return "controller_failed";
+    case TrialStatus::kInterrupted: return "interrupted";
+    case TrialStatus::kTelemetryFailed: return "telemetry_failed";
+  }
+  return "?";
 }
 
-}  // namespace
+const std::vector<TrialStatus>& AllTrialStatuses() {
+  static const std::vector<TrialStatus> all = {TrialStatus::kOk,          TrialStatus::kFell,
+                                               TrialStatus::kDiverged,    TrialStatus::kControllerFailed,
+                                               TrialStatus::kInterrupted, TrialStatus::kTelemetryFailed};
+  return all;
+}
+
+bool ParseTrialStatus(const std::string& name, TrialStatus* out) {
+  for (TrialStatus s : AllTrialStatuses())
+    if (name == StatusName(s)) {
+      if (out) *out = s;
+      return true;
+    }
+  return false;
+}
 
 MetricsOptions TrialMetricsOptions(const TrialConfig& c, const ModelParams& model, double freq) {
+  return TrialMetricsOptionsForPeriod(c, model, freq > 0 ? 1.0 / freq : 0.0);
+}
+
+MetricsOptions TrialMetricsOptionsForPeriod(const TrialConfig& c, const ModelParams& model, double period_s) {
   MetricsOptions o;
-  o.cycle_period_s = c.cycle_period_s > 0 ? c.cycle_period_s : (freq > 0 ? 1.0 / freq : 0.0);
+  o.cycle_period_s = c.cycle_period_s > 0 ? c.cycle_period_s : (period_s > 0 ? period_s : 0.0);
   o.on_ground = c.sim.environment == Environment::kGround;
   o.body_length_m = 0;
   for (const auto& seg : model.segments) o.body_length_m += seg.length_m;
@@ -61,6 +83,7 @@ struct Trial::Impl {
   Simulation sim;
   TrialResult r;
   std::vector<std::pair<std::string, double>> tel;
+  ControllerGait gait;  // the controller's, at the last recorded sample
   bool telemetry_failed = false;  // an observer failed: the trial ends, what was recorded is kept
   bool ended = false;             // no more ticks (the status says why)
   bool finished = false;          // observers told, metrics computed
@@ -70,29 +93,36 @@ struct Trial::Impl {
   std::chrono::steady_clock::time_point wall0;
   double sim0 = 0;
 
+  void SetStatus(TrialStatus st) {
+    r.outcome = st;
+    r.status = StatusName(st);
+  }
+
   void Record() {
     r.samples.push_back(sim.CurrentSample());
     try {
       tel = controller.Telemetry();
-    } catch (const std::exception& e) {  // a plugin's telemetry() failed: the controller did
+      // The gait the controller declares (period for the metrics' cycles, a CPG's drive).
+      gait = controller.Gait();
+    } catch (const std::exception& e) {  // a plugin's telemetry() or gait() failed: the controller did
       tel.clear();
+      gait = ControllerGait{};
       ended = true;
-      if (r.status == "ok") {
-        r.status = "controller_failed";
+      if (r.outcome == TrialStatus::kOk) {
+        SetStatus(TrialStatus::kControllerFailed);
         r.diagnosis = e.what();
       }
     }
-    // The gait period the metrics use: until plugin ABI 2 reports it, the controller's
-    // "frequency_Hz" telemetry value (0: not reported). Drive and its threshold wait for ABI 2.
-    const double f = FrequencyOf(tel);
-    r.samples.back().gait_period_s = f > 0 ? 1.0 / f : 0.0;
+    r.samples.back().gait_period_s = gait.period_s;
+    r.samples.back().drive = gait.drive;
+    r.samples.back().drive_threshold = gait.drive_threshold;
     if (telemetry_failed) return;
     try {
       for (auto* o : options.observers) o->OnSample(r.samples.back(), tel);
     } catch (const std::exception& e) {
       telemetry_failed = true;
       ended = true;
-      r.status = "telemetry_failed";
+      SetStatus(TrialStatus::kTelemetryFailed);
       r.diagnosis = e.what();
     }
   }
@@ -115,15 +145,16 @@ struct Trial::Impl {
     }
     r.samples = std::move(snap.samples);
     tel = controller.Telemetry();
+    gait = controller.Gait();
     if (snapshot_tick >= 0 && snapshot_tick <= sim.tick())
       throw std::invalid_argument("snapshot time " + std::to_string(options.snapshot_at_s) +
                                   " s is not after the resumed time " + std::to_string(sim.time_s()) + " s");
   }
 
-  void WriteSnapshot() {
+  void WriteSnapshot(const std::vector<uint8_t>& controller_state) {
     WriteFileAtomically(options.snapshot_path,
                         snapshot::Encode(snapshot::IdentityOf(config, model, controller), sim.SaveState(),
-                                         controller.SaveState(), r.samples),
+                                         controller_state, r.samples),
                         "snapshot");
   }
 
@@ -150,7 +181,7 @@ struct Trial::Impl {
       return false;
     }
     if (options.stop_flag && *options.stop_flag) {
-      r.status = "interrupted";
+      SetStatus(TrialStatus::kInterrupted);
       r.diagnosis = "interrupted by a signal";
       ended = true;
       return false;
@@ -164,7 +195,7 @@ struct Trial::Impl {
         r.controller_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
         Apply(act, "controller '" + controller.name() + "'");
       } catch (const std::exception& e) {
-        r.status = "controller_failed";
+        SetStatus(TrialStatus::kControllerFailed);
         r.diagnosis = e.what();
         if (r.diagnosis.find(" at t=") == std::string::npos) {
           char buf[64];
@@ -178,19 +209,30 @@ struct Trial::Impl {
     try {
       sim.Step();
     } catch (const DivergenceError& e) {
-      r.status = "diverged";
+      SetStatus(TrialStatus::kDiverged);
       r.diagnosis = e.what();
       ended = true;
       return false;
     }
     if (!sim.fall().empty()) {
-      r.status = "fell";
+      SetStatus(TrialStatus::kFell);
       r.diagnosis = sim.fall();
       ended = true;
       return false;
     }
     if (sim.tick() % period == 0) Record();
-    if (sim.tick() == snapshot_tick) WriteSnapshot();
+    if (sim.tick() == snapshot_tick) {
+      std::vector<uint8_t> state;
+      try {
+        state = controller.SaveState();
+      } catch (const std::exception& e) {  // the controller's failure (exit 2), not bad input
+        SetStatus(TrialStatus::kControllerFailed);
+        r.diagnosis = e.what();
+        ended = true;
+        return false;
+      }
+      WriteSnapshot(state);
+    }
     if (options.progress && sim.tick() % progress_every == 0) options.progress(sim.time_s(), duration);
     if (options.realtime_factor > 0) {
       const double target = (sim.time_s() - sim0) / options.realtime_factor;
@@ -217,14 +259,14 @@ struct Trial::Impl {
       try {
         o->OnEnd(r.samples.back(), r.status, r.diagnosis);
       } catch (const std::exception& e) {
-        if (r.status == "ok") {
-          r.status = "telemetry_failed";
+        if (r.outcome == TrialStatus::kOk) {
+          SetStatus(TrialStatus::kTelemetryFailed);
           r.diagnosis = e.what();
         }
       }
     }
     try {
-      r.metrics = ComputeMetrics(r.samples, TrialMetricsOptions(config, model, FrequencyOf(tel)));
+      r.metrics = ComputeMetrics(r.samples, TrialMetricsOptionsForPeriod(config, model, gait.period_s));
       r.has_metrics = true;
     } catch (const std::exception&) {
       r.has_metrics = false;

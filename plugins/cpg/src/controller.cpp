@@ -251,6 +251,16 @@ double CpgController::FrequencyHz(double t) const {
   return n > 0 ? sum / n : 0.0;
 }
 
+ControllerGait CpgController::Gait() const {
+  ControllerGait g;
+  const double f = FrequencyHz(out_t_);
+  g.period_s = f > 0 ? 1.0 / f : 0.0;
+  g.drive = 0.5 * (net_->Drive(true, out_t_) + net_->Drive(false, out_t_));
+  // Above the limb oscillators' saturation the limbs stop and the body swims (Ijspeert 2007).
+  g.drive_threshold = opt_.network.limb.d_high;
+  return g;
+}
+
 std::vector<std::pair<std::string, double>> CpgController::Telemetry() const {
   std::vector<std::pair<std::string, double>> v;
   v.reserve(telemetry_names_.size());

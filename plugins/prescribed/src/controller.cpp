@@ -180,6 +180,12 @@ void PrescribedController::RestoreState(const std::vector<uint8_t>& state) {
   time_s_ = t;
 }
 
+ControllerGait PrescribedController::Gait() const {
+  ControllerGait g;
+  g.period_s = config_.frequency_Hz > 0 ? 1.0 / config_.frequency_Hz : 0.0;
+  return g;
+}
+
 std::vector<std::pair<std::string, double>> PrescribedController::Telemetry() const {
   return {{"phase", Frac(config_.frequency_Hz * time_s_)},
           {"frequency_Hz", config_.frequency_Hz},

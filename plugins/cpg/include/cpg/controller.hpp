@@ -36,6 +36,8 @@ class CpgController : public Controller {
   /// State the last activations came from (tick start): drive_left, drive_right, frequency_Hz,
   /// phase.<oscillator> (wrapped to [0, 2 pi)), amp.<oscillator>.
   std::vector<std::pair<std::string, double>> Telemetry() const override;
+  /// The gait period (and for the CPG the drive and its walk-to-swim threshold), ABI 2.
+  ControllerGait Gait() const override;
   std::string name() const override { return "cpg"; }
 
   const Network& network() const { return *net_; }

@@ -34,6 +34,8 @@ class PrescribedController : public Controller {
   void RestoreState(const std::vector<uint8_t>& state) override;
   /// "phase" (frac of f t at the last step, [0, 1)), "frequency_Hz", "turning" (0/1).
   std::vector<std::pair<std::string, double>> Telemetry() const override;
+  /// The gait period (and for the CPG the drive and its walk-to-swim threshold), ABI 2.
+  ControllerGait Gait() const override;
   std::string name() const override { return "prescribed"; }
 
   /// Activations at time t without changing any state (same as Step at that time).
