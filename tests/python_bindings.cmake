@@ -11,9 +11,9 @@ if(TARGET salamander_python)
   endif()
   add_test(NAME python_bindings
     COMMAND ${_sal_bind_py} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bindings.py
-            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_gym.py)
+            ${CMAKE_CURRENT_SOURCE_DIR}/python/test_gym.py ${CMAKE_CURRENT_SOURCE_DIR}/python/test_manifest.py)
   set_tests_properties(python_bindings PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${SALAMANDER_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SALAMANDER_SIM=$<TARGET_FILE:salamander-sim>;SALAMANDER_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/python_bindings_out"
+    ENVIRONMENT "PYTHONPATH=${SALAMANDER_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SALAMANDER_SIM=$<TARGET_FILE:salamander-sim>;SALAMANDER_ANALYZE=$<TARGET_FILE:salamander-analyze>;SALAMANDER_SOURCE_CONFIG=${PROJECT_SOURCE_DIR}/config;SALAMANDER_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/python_bindings_out"
     LABELS "python;processes" TIMEOUT 600)
 endif()
 if(TARGET salamander_python)

@@ -364,7 +364,13 @@ TEST(PluginSim, FailingControllerExits2AndTheLogStaysReadable) {
 
   const LogContents c = ReadLog(log);
   EXPECT_TRUE(c.has_record);
-  EXPECT_EQ(c.record.controller_path, Broken("step_throws"));
+  // The record names the plugin's file, not where it lives on this machine (issue 14).
+  EXPECT_EQ(c.record.controller_path, "step_throws.so");
+  ASSERT_TRUE(c.has_manifest);
+  EXPECT_EQ(c.manifest.controller_file, "step_throws.so");
+  EXPECT_EQ(c.manifest.controller_kind, "plugin");
+  EXPECT_EQ(c.manifest.plugin_abi, 2);
+  EXPECT_CONTAINS(c.manifest.controller_params_yaml, "fail_at_s: 0.05");
   EXPECT_EQ(c.end_status, "controller_failed");
   EXPECT_CONTAINS(c.end_diagnosis, Broken("step_throws"));
   EXPECT_CONTAINS(c.end_diagnosis, "at t=0.050000 s");

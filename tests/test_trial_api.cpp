@@ -148,4 +148,33 @@ TEST(TrialApi, BadSettingsThrowAtConstruction) {
   }
 }
 
+// The manifest carries the model document only while it still gives the model's values: a
+// model changed in code is labelled by its hash, and its text is left out (issue 14).
+TEST(TrialApi, ManifestCarriesTheModelTextOnlyWhenItIsTrue) {
+  const salamander::ModelParams model = Model();
+  Pattern c;
+  const salamander::TrialConfig cfg = Config(0.01);
+  const salamander::TrialManifest m = salamander::MakeTrialManifest(cfg, model, c);
+  ASSERT_FALSE(m.model_yaml.empty());
+  const salamander::ModelParams back =
+      salamander::LoadModel(salamander::ConfigNode::LoadString(m.model_yaml, "manifest"));
+  EXPECT_EQ(salamander::ModelText(back), salamander::ModelText(model));
+  EXPECT_EQ(m.model_hash, salamander::ModelHash(model));
+  EXPECT_EQ(m.model_file, "salamander.yaml");
+  EXPECT_EQ(m.controller_kind, "library");
+  EXPECT_EQ(m.controller_name, "custom");
+  EXPECT_EQ(m.trial_hash, salamander::HashText(cfg.root.Dump()));
+
+  salamander::ModelParams changed = model;
+  changed.foot_friction *= 0.5;
+  const salamander::TrialManifest n = salamander::MakeTrialManifest(cfg, changed, c);
+  EXPECT_TRUE(n.model_yaml.empty());
+  EXPECT_EQ(n.model_hash, salamander::ModelHash(changed));
+  EXPECT_NE(n.model_hash, m.model_hash);
+  // The record's summary names the file and the values, never a folder.
+  const salamander::TrialRecord r = salamander::MakeTrialRecord(cfg, changed, c);
+  EXPECT_EQ(r.model_summary.find('/'), std::string::npos) << r.model_summary;
+  EXPECT_NE(r.model_summary.find(n.model_hash), std::string::npos) << r.model_summary;
+}
+
 }  // namespace

@@ -44,10 +44,11 @@ from .foot_contact_t import foot_contact_t
 from .muscle_activation_t import muscle_activation_t
 from .sample_extra_t import sample_extra_t
 from .trial_end_t import trial_end_t
+from .trial_manifest_t import trial_manifest_t
 from .trial_record_t import trial_record_t
 
 __all__ = ["read", "check_framing", "Framing", "TelemetryLog", "LogError", "LogCutShortWarning",
-           "LIMB_NAMES", "END_STATUSES", "CHANNELS", "DEFAULT_PREFIX", "READERS", "VERDICTS",
+           "LIMB_NAMES", "END_STATUSES", "MANIFEST_FIELDS", "CHANNELS", "DEFAULT_PREFIX", "READERS", "VERDICTS",
            "lcm_available", "main"]
 
 DEFAULT_PREFIX = "SAL_"
@@ -65,6 +66,7 @@ CHANNELS = {
     "SAMPLE_EXTRA": sample_extra_t,
     "CONTROLLER_STATE": controller_state_t,
     "TRIAL_RECORD": trial_record_t,
+    "TRIAL_MANIFEST": trial_manifest_t,
     "TRIAL_END": trial_end_t,
 }
 
@@ -74,6 +76,11 @@ READERS = ("lcm", "python")
 _RECORD_FIELDS = ("config_text", "config_hash", "controller_name", "controller_path",
                   "controller_version", "seed", "library_version", "model_summary",
                   "foot_down_threshold_N", "control_step_s", "telemetry_period_s")
+#: The fields of the 0.2 manifest (trial_manifest_t), kept in TelemetryLog.manifest (a dict).
+MANIFEST_FIELDS = ("library_version", "trial_yaml", "trial_hash", "model_yaml", "model_hash", "model_file",
+                   "controller_name", "controller_kind", "controller_version", "controller_file", "plugin_abi",
+                   "controller_params_yaml", "controller_params_hash", "seed", "foot_down_threshold_N",
+                   "control_step_s", "telemetry_period_s")
 
 
 class LogError(ValueError):
@@ -100,6 +107,10 @@ class TelemetryLog:
     model_summary, foot_down_threshold_N, control_step_s, telemetry_period_s, segment_names,
     joint_names, muscle_names, record_utime.
 
+    Manifest (0.2; None if the log has none, i.e. was written before 0.2): a dict of
+    MANIFEST_FIELDS: the trial, model and plugin-parameter texts with their hashes, the model and
+    plugin file names (no folder), the controller's kind, version and plugin ABI, the seed (text).
+
     End: end_status ("" if no TRIAL_END), end_diagnosis, end_time_s (NaN if absent), end_utime.
     Also channel_counts (events per channel, every channel of the file), path, prefix,
     reader: "lcm" if the events were read with lcm.EventLog (PyPI wheel), "python" if with the
@@ -114,6 +125,7 @@ class TelemetryLog:
         self.prefix = DEFAULT_PREFIX
         self.has_record = False
         self.record_utime = None
+        self.manifest = None
         for name in _RECORD_FIELDS:
             setattr(self, name, None)
         self.segment_names = []
@@ -432,6 +444,11 @@ def read(path, prefix=DEFAULT_PREFIX, backend=None):
             out.segment_names = list(msg.segment_name)
             out.joint_names = list(msg.joint_name)
             out.muscle_names = list(msg.muscle_name)
+        elif suffix == "TRIAL_MANIFEST":
+            if out.manifest is not None:
+                raise LogError("log %r holds more than one %s (several trials in one log); "
+                               "use one log per trial" % (path, channel))
+            out.manifest = {name: getattr(msg, name) for name in MANIFEST_FIELDS}
         elif suffix == "TRIAL_END":
             out.end_utime = msg.utime
             out.end_time_s = msg.time_s

@@ -266,7 +266,6 @@ class PyTrial {
     setup.joint_names = JointNames();
     setup.control_step_s = cfg.sim.control_step_s;
     setup.seed = cfg.sim.seed;
-    std::string path, version;
     if (!controller_obj_.is_none() && !py::isinstance<py::str>(controller_obj_)) {
       if (!PyCallable_Check(controller_obj_.ptr()))
         throw std::invalid_argument("controller: expected None, a plugin name or path, or a callable; found " +
@@ -274,19 +273,14 @@ class PyTrial {
       std::string name = "python";
       if (py::hasattr(controller_obj_, "__name__")) name = py::str(controller_obj_.attr("__name__"));
       controller_ = std::make_unique<PythonController>(controller_obj_, name);
-      path = "<python>";
     } else {
-      path = ResolveTrialPlugin(cfg);
-      auto plugin = std::make_unique<PluginController>(
-          path, cfg.has_controller_section ? &cfg.controller_section : nullptr, setup);
-      version = plugin->version();
-      controller_ = std::move(plugin);
+      controller_ = std::make_unique<PluginController>(
+          ResolveTrialPlugin(cfg), cfg.has_controller_section ? &cfg.controller_section : nullptr, setup);
     }
     TrialOptions opt;
     if (!log_.empty()) {
       writer_ = std::make_unique<TelemetryWriter>("", log_, cfg.channel_prefix);
       observer_ = std::make_unique<TelemetryObserver>(writer_.get());
-      writer_->WriteRecord(MakeTrialRecord(*resolved_, controller_->name(), path, version), 0);
       opt.observers.push_back(observer_.get());
     }
     trial_ = std::make_unique<Trial>(cfg, resolved_->model, *controller_, opt);

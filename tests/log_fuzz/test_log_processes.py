@@ -224,9 +224,9 @@ def processes():
                     check("warning: " + fr.message in res.stderr or res.returncode == 1,
                           "%s %s: cut short warns: %s" % (tool, p, res.stderr.strip()))
                 if truncation_only:
-                    # salamander-analyze needs the trial record and a BODY_STATE (events 0 and 1);
-                    # the Python reader reads any whole events.
-                    holds_data = fr.complete_events >= 2 or tool != "salamander-analyze"
+                    # salamander-analyze needs the trial record and a BODY_STATE (events 0 and 2:
+                    # the manifest, since 0.2, is event 1); the Python reader reads any whole events.
+                    holds_data = fr.complete_events >= 3 or tool != "salamander-analyze"
                     check(res.returncode == (0 if holds_data else 1),
                           "%s %s: a truncation to %d whole events exits %d (got %d): %s"
                           % (tool, p, fr.complete_events, 0 if holds_data else 1, res.returncode,

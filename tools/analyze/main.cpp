@@ -21,6 +21,12 @@ phase in the cycle window), uprightness and cost of transport: as a table, and w
 as JSON with the same stable keys as salamander-sim --summary-json (docs/metrics.md). The cycle
 period, environment and turning window come from the trial record in the log.
 
+The model (body length and mass for speed in body lengths and the cost of transport) comes
+from the log's manifest (written since 0.2), so a log analysed after the model file changed
+gives the simulator's numbers. --model NAME|FILE uses that model instead (with a note); a log
+written before 0.2 has no model and is analysed with --model (default model/salamander, as
+found today), with a note.
+
 A log cut short (the writer was killed in the middle of its last event) is analysed up to its
 last whole event, with a warning on stderr ("log 'LOG' is cut short after event N: ..."); a
 corrupt log (bad framing before the end of the file) is an error naming the byte offset, the
@@ -34,6 +40,7 @@ std::string g_log;  // the log being analysed, for error messages
 
 int Run(int argc, char** argv) {
   std::string log, json, prefix = salamander::kDefaultChannelPrefix, model = "model/salamander";
+  bool model_given = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -48,7 +55,10 @@ int Run(int argc, char** argv) {
       return 0;
     } else if (a == "--json") json = value();
     else if (a == "--prefix") prefix = value();
-    else if (a == "--model") model = value();
+    else if (a == "--model") {
+      model = value();
+      model_given = true;
+    }
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "' (see --help)");
     else log = a;
   }
@@ -62,12 +72,33 @@ int Run(int argc, char** argv) {
   if (c.samples.empty()) throw std::runtime_error("log '" + log + "' has no samples");
   const salamander::TrialConfig cfg =
       salamander::LoadTrialConfigString(c.record.config_text, log + " (trial record)");
-  const salamander::ModelParams mp = salamander::LoadModelFile(salamander::FindConfigFile(model));
-  double freq = 0;
-  if (!c.controller_values.empty())
+  salamander::ModelParams mp;
+  if (!model_given && c.has_manifest && !c.manifest.model_yaml.empty()) {
+    mp = salamander::LoadModel(salamander::ConfigNode::LoadString(c.manifest.model_yaml, log + " (trial manifest)"));
+    if (salamander::ModelHash(mp) != c.manifest.model_hash)
+      throw std::runtime_error("log '" + log + "': the manifest's model text gives values " + salamander::ModelHash(mp) +
+                               ", but the manifest says " + c.manifest.model_hash + " (a damaged log)");
+  } else {
+    const std::string path = salamander::FindConfigFile(model);
+    mp = salamander::LoadModelFile(path);
+    if (!c.has_manifest)
+      std::fprintf(stderr, "salamander-analyze: note: log '%s' was written before 0.2 and holds no model; using %s "
+                   "as found today (%s)\n", log.c_str(), model.c_str(), path.c_str());
+    else if (model_given)
+      std::fprintf(stderr, "salamander-analyze: note: using --model %s (values %s) instead of the log's model "
+                   "(values %s)\n", model.c_str(), salamander::ModelHash(mp).c_str(), c.manifest.model_hash.c_str());
+    else
+      std::fprintf(stderr, "salamander-analyze: note: the log's model (values %s) was changed in code and is not in "
+                   "the log; using %s (values %s)\n", c.manifest.model_hash.c_str(), path.c_str(),
+                   salamander::ModelHash(mp).c_str());
+  }
+  // The cycle period: the controller's declared gait period (0.2 logs), else its "frequency_Hz"
+  // telemetry value (older logs, ABI-1 plugins).
+  double period = c.samples.back().gait_period_s;
+  if (!(period > 0) && !c.controller_values.empty())
     for (const auto& kv : c.controller_values.back())
-      if (kv.first == "frequency_Hz") freq = kv.second;
-  const salamander::MetricsOptions o = salamander::TrialMetricsOptions(cfg, mp, freq);
+      if (kv.first == "frequency_Hz" && kv.second > 0) period = 1.0 / kv.second;
+  const salamander::MetricsOptions o = salamander::TrialMetricsOptionsForPeriod(cfg, mp, period);
   const salamander::Metrics m = salamander::ComputeMetrics(c.samples, o);
   const std::string status = c.end_status.empty() ? "unfinished" : c.end_status;
   std::printf("log %s: %zu samples, %.3f s, status %s, controller %s\n", log.c_str(), c.samples.size(),
@@ -119,7 +150,9 @@ int main(int argc, char** argv) {
     std::string what = e.what();
     // Every failure after the log is named says which log (e.g. a corrupt value in it).
     if (!g_log.empty() && what.find(g_log) == std::string::npos) what = "log '" + g_log + "': " + what;
-    std::fprintf(stderr, "salamander-analyze: %s\n", what.c_str());
+    // A damaged log's text (a config or model in its record) may hold any bytes: escaped, so
+    // that control characters and invalid UTF-8 never reach the terminal.
+    std::fprintf(stderr, "salamander-analyze: %s\n", salamander::SanitizePluginText(what.c_str(), 8192).c_str());
     return 1;
   }
 }

@@ -363,7 +363,6 @@ int Run(int argc, char** argv) {
   if (!a.lcm_url.empty() || !a.log.empty()) {
     writer = std::make_unique<TelemetryWriter>(a.lcm_url, a.log, cfg.channel_prefix);
     tel_obs = std::make_unique<TelemetryObserver>(writer.get());
-    writer->WriteRecord(MakeTrialRecord(trial, controller.name(), plugin_path, controller.version()), 0);
   }
 
   TrialOptions opt;

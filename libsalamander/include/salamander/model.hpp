@@ -35,10 +35,14 @@ struct MuscleParams {
   double alpha = 0, beta = 0, gamma = 0, delta = 0;
 };
 
-/// Every field but `source` is part of a snapshot's identity (ModelText in
-/// src/sim/snapshot_file.cpp; a new field goes there too, SnapshotIntegrity tests check).
+/// Every field but `source` and `yaml` is part of a snapshot's identity and of ModelHash
+/// (ModelText in src/core/model.cpp; a new field goes there too, SnapshotIntegrity tests check).
 struct ModelParams {
   std::string source;  ///< file the model was loaded from
+  /// The loaded document, resolved (ConfigNode::Dump), as LoadModel read it: a log's manifest
+  /// carries it so that the log can be analysed without the config folder. Values changed in
+  /// code afterwards are not in it (MakeTrialManifest then leaves the manifest's copy empty).
+  std::string yaml;
   std::vector<SegmentParams> segments;  ///< head .. tail0 (15)
   double tail_pitch_rest_rad = 0, tail_pitch_min_rad = 0, tail_pitch_max_rad = 0;
   double tail_pitch_stiffness = 0;  ///< N m/rad
@@ -88,6 +92,12 @@ ModelParams LoadModel(const ConfigNode& root);
 /// "body.segments[].mass_g"): the one declaration LoadModel checks every read against.
 const std::vector<NumericKey>& ModelNumericKeys();
 ModelParams LoadModelFile(const std::string& path);
+
+/// The model's values as canonical text, one "key value" line each (numbers as %.17g, which
+/// reads back to the same double): everything of ModelParams but `source` and `yaml`.
+std::string ModelText(const ModelParams& model);
+/// HashText(ModelText(model)): the identity of a model variant, whatever file it came from.
+std::string ModelHash(const ModelParams& model);
 
 /// Joint and muscle naming (DESIGN 4-5). Joint angles: axial positive = bends left;
 /// protraction positive = limb forward; abduction positive = foot up; knee/elbow = the angle

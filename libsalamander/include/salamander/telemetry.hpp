@@ -37,6 +37,7 @@ inline constexpr const char* kChannelFootContact = "FOOT_CONTACT";
 inline constexpr const char* kChannelControllerState = "CONTROLLER_STATE";
 inline constexpr const char* kChannelSampleExtra = "SAMPLE_EXTRA";
 inline constexpr const char* kChannelTrialRecord = "TRIAL_RECORD";
+inline constexpr const char* kChannelTrialManifest = "TRIAL_MANIFEST";
 inline constexpr const char* kChannelTrialEnd = "TRIAL_END";
 inline constexpr const char* kDefaultChannelPrefix = "SAL_";
 
@@ -56,6 +57,22 @@ struct TrialRecord {
   std::vector<std::string> segment_names;  ///< order of Sample::segments
   std::vector<std::string> joint_names;    ///< order of Sample::joint_angle_rad / joint_rate_rad_s
   std::vector<std::string> muscle_names;   ///< order of Sample::activation
+};
+
+/// The complete record of a trial (0.2; LCM trial_manifest_t on <prefix>TRIAL_MANIFEST, right
+/// after the TRIAL_RECORD): the trial, model and controller parameter texts with their hashes,
+/// and no machine path. salamander-analyze takes the model from it.
+struct TrialManifest {
+  std::string library_version;
+  std::string trial_yaml, trial_hash;
+  std::string model_yaml;   ///< ModelParams::yaml; "" if the values were changed in code
+  std::string model_hash;   ///< ModelHash()
+  std::string model_file;   ///< file name, no folder
+  std::string controller_name, controller_kind, controller_version, controller_file;
+  int32_t plugin_abi = 0;
+  std::string controller_params_yaml, controller_params_hash;
+  std::string seed;         ///< decimal
+  double foot_down_threshold_N = 0, control_step_s = 0, telemetry_period_s = 0;
 };
 
 /// Any telemetry failure: LCM or log cannot be created/written, malformed or unreadable log.
@@ -88,6 +105,8 @@ class TelemetryWriter {
 
   /// Sends <prefix>TRIAL_RECORD. @throws TelemetryError on a publish/write failure or if closed.
   void WriteRecord(const TrialRecord& record, int64_t utime);
+  /// Sends <prefix>TRIAL_MANIFEST. @throws TelemetryError as WriteRecord.
+  void WriteManifest(const TrialManifest& manifest, int64_t utime);
   /// Sends <prefix>BODY_STATE, MUSCLE_ACTIVATION, FOOT_CONTACT and CONTROLLER_STATE, all with
   /// utime = sample.utime. controller_names and controller_values must have the same size.
   /// @throws TelemetryError on a size mismatch, a publish/write failure, or if closed.
@@ -128,6 +147,8 @@ class TelemetryWriter {
 struct LogContents {
   TrialRecord record;                  ///< from <prefix>TRIAL_RECORD (default if absent)
   bool has_record = false;             ///< a TRIAL_RECORD was found
+  TrialManifest manifest;              ///< from <prefix>TRIAL_MANIFEST (0.2; default if absent)
+  bool has_manifest = false;           ///< a TRIAL_MANIFEST was found (a log written by 0.2 or later)
   std::vector<Sample> samples;         ///< one per distinct utime of the sample channels, by utime
   std::string end_status;              ///< TRIAL_END status; empty if the log has no TRIAL_END
   std::string end_diagnosis;           ///< TRIAL_END diagnosis

@@ -80,10 +80,15 @@ std::vector<std::string> ConfigSearchPath();
 /// what was tried.
 std::string FindConfigFile(const std::string& name_or_path);
 
-/// Receives every recorded sample (at the telemetry period) and the trial's end.
+/// Receives the trial's record (once, before the first sample), every recorded sample (at the
+/// telemetry period) and the trial's end.
 class TrialObserver {
  public:
   virtual ~TrialObserver() = default;
+  virtual void OnStart(const TrialRecord& record, const TrialManifest& manifest) {
+    (void)record;
+    (void)manifest;
+  }
   virtual void OnSample(const Sample& sample,
                         const std::vector<std::pair<std::string, double>>& controller_values) = 0;
   virtual void OnEnd(const Sample& last, const std::string& status, const std::string& diagnosis) {
@@ -93,11 +98,13 @@ class TrialObserver {
   }
 };
 
-/// Streams every sample to a TelemetryWriter (LCM URL and/or log file) and writes the trial
-/// end, then closes the writer so the log is complete however the trial stopped.
+/// Writes the record and the manifest, streams every sample to a TelemetryWriter (LCM URL and/or
+/// log file) and writes the trial end, then closes the writer so the log is complete however
+/// the trial stopped.
 class TelemetryObserver : public TrialObserver {
  public:
   explicit TelemetryObserver(TelemetryWriter* writer) : writer_(writer) {}
+  void OnStart(const TrialRecord& record, const TrialManifest& manifest) override;
   void OnSample(const Sample& sample,
                 const std::vector<std::pair<std::string, double>>& controller_values) override;
   void OnEnd(const Sample& last, const std::string& status, const std::string& diagnosis) override;
@@ -222,6 +229,15 @@ MetricsOptions TrialMetricsOptions(const TrialConfig& config, const ModelParams&
 /// Same from the controller's declared gait period (ControllerGait::period_s; 0: none).
 MetricsOptions TrialMetricsOptionsForPeriod(const TrialConfig& config, const ModelParams& model,
                                             double gait_period_s);
+
+/// The record a log starts with (trial_record_t, frozen since 0.1): the resolved config, the
+/// controller's name, plugin file name (no folder) and version, a model summary, seed,
+/// foot-down threshold, periods and names. Trial sends it to its observers before the first
+/// sample.
+TrialRecord MakeTrialRecord(const TrialConfig& config, const ModelParams& model, const Controller& controller);
+/// The complete record (trial_manifest_t): trial, model and plugin parameter texts and hashes.
+/// The model text is the loaded document if it still gives the model's values, else empty.
+TrialManifest MakeTrialManifest(const TrialConfig& config, const ModelParams& model, const Controller& controller);
 
 /// The library's version (project(VERSION)).
 const char* LibraryVersion();

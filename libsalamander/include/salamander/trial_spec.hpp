@@ -1,7 +1,7 @@
 #pragma once
 /// @file trial_spec.hpp  A trial as a user names it (config, model, controller, overrides), and
-/// what every host derives from it the same way: the resolved config and model, and the trial
-/// record a log starts with. salamander-sim and the Python bindings both use these.
+/// what every host derives from it the same way: the resolved config and model.
+/// salamander-sim and the Python bindings both use it (the log's record is Trial's own).
 #include <string>
 #include <vector>
 
@@ -35,9 +35,5 @@ struct ResolvedTrial {
 /// @throws ConfigError (file:line, or the argument), std::runtime_error for a config not found.
 ResolvedTrial ResolveTrial(const TrialSpec& spec);
 
-/// The record a log starts with (DESIGN 8): resolved config and its hash, the controller's
-/// name, path and version, the model summary, seed, foot-down threshold, periods and names.
-TrialRecord MakeTrialRecord(const ResolvedTrial& trial, const std::string& controller_name,
-                            const std::string& controller_path, const std::string& controller_version);
 
 }  // namespace salamander

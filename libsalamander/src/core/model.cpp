@@ -162,6 +162,7 @@ std::vector<std::string> SegmentNames() {
 ModelParams LoadModel(const ConfigNode& root) {
   ModelParams p;
   p.source = root.file();
+  p.yaml = root.Dump();
   root.CheckKeys({"body", "legs", "joint_stops", "muscles", "ground", "water"});
 
   ConfigNode body = root["body"];
@@ -280,5 +281,84 @@ ModelParams LoadModel(const ConfigNode& root) {
 }
 
 ModelParams LoadModelFile(const std::string& path) { return LoadModel(ConfigNode::LoadFile(path)); }
+
+std::string ModelText(const ModelParams& p) {
+  std::string out;
+  char buf[64];
+  auto num = [&](const std::string& key, double v) {
+    std::snprintf(buf, sizeof buf, " %.17g\n", v);
+    out += key;
+    out += buf;
+  };
+  auto text = [&](const std::string& key, const std::string& v) { out += key + " " + v + "\n"; };
+  auto muscle = [&](const std::string& key, const MuscleParams& m) {
+    num(key + ".alpha", m.alpha);
+    num(key + ".beta", m.beta);
+    num(key + ".gamma", m.gamma);
+    num(key + ".delta", m.delta);
+  };
+  auto part = [&](const std::string& key, const LimbPartParams& l) {
+    num(key + ".mass_kg", l.mass_kg);
+    num(key + ".length_m", l.length_m);
+    num(key + ".diameter_m", l.diameter_m);
+  };
+  text("segments", std::to_string(p.segments.size()));
+  for (size_t i = 0; i < p.segments.size(); ++i) {
+    const SegmentParams& s = p.segments[i];
+    const std::string key = "segments[" + std::to_string(i) + "].";
+    text(key + "name", s.name);
+    num(key + "mass_kg", s.mass_kg);
+    num(key + "length_m", s.length_m);
+    num(key + "height_m", s.height_m);
+    num(key + "width_m", s.width_m);
+  }
+  num("tail_pitch_rest_rad", p.tail_pitch_rest_rad);
+  num("tail_pitch_min_rad", p.tail_pitch_min_rad);
+  num("tail_pitch_max_rad", p.tail_pitch_max_rad);
+  num("tail_pitch_stiffness", p.tail_pitch_stiffness);
+  num("tail_pitch_damping", p.tail_pitch_damping);
+  for (const auto& [name, leg] : {std::pair<const char*, const LegPairParams*>{"fore", &p.fore}, {"hind", &p.hind}}) {
+    text(std::string(name) + ".segment", leg->segment);
+    part(std::string(name) + ".thigh", leg->thigh);
+    part(std::string(name) + ".shank", leg->shank);
+  }
+  num("attach_angle_rad", p.attach_angle_rad);
+  num("thigh_elevation_rad", p.thigh_elevation_rad);
+  num("knee_rest_rad", p.knee_rest_rad);
+  num("protraction_range_rad", p.protraction_range_rad);
+  num("abduction_min_rad", p.abduction_min_rad);
+  num("abduction_max_rad", p.abduction_max_rad);
+  num("knee_min_rad", p.knee_min_rad);
+  num("knee_max_rad", p.knee_max_rad);
+  num("stop_stiffness", p.stop_stiffness);
+  num("stop_damping", p.stop_damping);
+  muscle("protractor_retractor", p.protractor_retractor);
+  muscle("abductor_adductor", p.abductor_adductor);
+  muscle("extensor_flexor", p.extensor_flexor);
+  muscle("trunk", p.trunk);
+  text("neck_uses_trunk_row", p.neck_uses_trunk_row ? "true" : "false");
+  text("tail", std::to_string(p.tail.size()));
+  for (size_t i = 0; i < p.tail.size(); ++i) muscle("tail[" + std::to_string(i) + "]", p.tail[i]);
+  num("extra_damping", p.extra_damping);
+  num("contact_stiffness", p.contact_stiffness);
+  num("contact_dissipation", p.contact_dissipation);
+  num("foot_friction", p.foot_friction);
+  num("tail_friction", p.tail_friction);
+  num("body_friction", p.body_friction);
+  num("transition_velocity", p.transition_velocity);
+  text("friction_model", p.friction_model);
+  num("friction_stiffness", p.friction_stiffness);
+  num("friction_damping", p.friction_damping);
+  num("foot_down_threshold_bw", p.foot_down_threshold_bw);
+  num("water_density", p.water_density);
+  num("drag_across", p.drag_across);
+  num("drag_along", p.drag_along);
+  num("relative_density", p.relative_density);
+  num("lung_offset", p.lung_offset);
+  return out;
+}
+
+std::string ModelHash(const ModelParams& model) { return HashText(ModelText(model)); }
+
 
 }  // namespace salamander

@@ -17,6 +17,7 @@
 #include "salamander/sample_extra_t.hpp"
 #include "salamander/muscle_activation_t.hpp"
 #include "salamander/trial_end_t.hpp"
+#include "salamander/trial_manifest_t.hpp"
 #include "salamander/trial_record_t.hpp"
 
 namespace salamander {
@@ -143,6 +144,31 @@ void TelemetryWriter::WriteRecord(const TrialRecord& r, int64_t utime) {
   m.num_muscles = Count(r.muscle_names.size(), "muscle names");
   m.muscle_name = r.muscle_names;
   EmitMessage(kChannelTrialRecord, m);
+  Finish();
+}
+
+void TelemetryWriter::WriteManifest(const TrialManifest& r, int64_t utime) {
+  CheckOpen("WriteManifest");
+  trial_manifest_t m;
+  m.utime = utime;
+  m.library_version = r.library_version;
+  m.trial_yaml = r.trial_yaml;
+  m.trial_hash = r.trial_hash;
+  m.model_yaml = r.model_yaml;
+  m.model_hash = r.model_hash;
+  m.model_file = r.model_file;
+  m.controller_name = r.controller_name;
+  m.controller_kind = r.controller_kind;
+  m.controller_version = r.controller_version;
+  m.controller_file = r.controller_file;
+  m.plugin_abi = r.plugin_abi;
+  m.controller_params_yaml = r.controller_params_yaml;
+  m.controller_params_hash = r.controller_params_hash;
+  m.seed = r.seed;
+  m.foot_down_threshold_N = r.foot_down_threshold_N;
+  m.control_step_s = r.control_step_s;
+  m.telemetry_period_s = r.telemetry_period_s;
+  EmitMessage(kChannelTrialManifest, m);
   Finish();
 }
 
@@ -346,6 +372,14 @@ bool CountsFit(const trial_end_t*, CountWalk& w) {
   w.Strings(2);
   return w.ok();
 }
+bool CountsFit(const trial_manifest_t*, CountWalk& w) {
+  w.Skip(8);
+  w.Strings(10);  // library_version .. controller_file
+  w.Skip(4);      // plugin_abi
+  w.Strings(3);   // controller_params_yaml, controller_params_hash, seed
+  w.Skip(24);     // foot_down_threshold_N, control_step_s, telemetry_period_s
+  return w.ok();
+}
 bool CountsFit(const trial_record_t*, CountWalk& w) {
   w.Skip(8);
   w.Strings(5);  // config_text .. controller_version
@@ -394,6 +428,7 @@ LogContents ReadLog(const std::string& path, const std::string& prefix) {
   const std::string ch_ctrl = prefix + kChannelControllerState;
   const std::string ch_extra = prefix + kChannelSampleExtra;
   const std::string ch_record = prefix + kChannelTrialRecord;
+  const std::string ch_manifest = prefix + kChannelTrialManifest;
   const std::string ch_end = prefix + kChannelTrialEnd;
 
   std::vector<Sample> samples;
@@ -497,6 +532,31 @@ LogContents ReadLog(const std::string& path, const std::string& prefix) {
       r.joint_names = m.joint_name;
       r.muscle_names = m.muscle_name;
       out.has_record = true;
+    } else if (ch == ch_manifest) {
+      if (out.has_manifest) {
+        throw TelemetryError("telemetry: log '" + path + "' holds more than one " + ch_manifest +
+                             " (several trials in one log); split it or use one log per trial");
+      }
+      const auto m = Decode<trial_manifest_t>(*ev, path);
+      TrialManifest& r = out.manifest;
+      r.library_version = m.library_version;
+      r.trial_yaml = m.trial_yaml;
+      r.trial_hash = m.trial_hash;
+      r.model_yaml = m.model_yaml;
+      r.model_hash = m.model_hash;
+      r.model_file = m.model_file;
+      r.controller_name = m.controller_name;
+      r.controller_kind = m.controller_kind;
+      r.controller_version = m.controller_version;
+      r.controller_file = m.controller_file;
+      r.plugin_abi = m.plugin_abi;
+      r.controller_params_yaml = m.controller_params_yaml;
+      r.controller_params_hash = m.controller_params_hash;
+      r.seed = m.seed;
+      r.foot_down_threshold_N = m.foot_down_threshold_N;
+      r.control_step_s = m.control_step_s;
+      r.telemetry_period_s = m.telemetry_period_s;
+      out.has_manifest = true;
     } else if (ch == ch_end) {
       const auto m = Decode<trial_end_t>(*ev, path);
       out.end_utime = m.utime;

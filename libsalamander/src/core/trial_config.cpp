@@ -68,7 +68,7 @@ const std::vector<NumericKey>& TrialNumericKeys() {
 size_t MaxChannelPrefixLength() {
   size_t longest = 0;
   for (const char* c : {kChannelBodyState, kChannelMuscleActivation, kChannelFootContact, kChannelSampleExtra,
-                        kChannelControllerState, kChannelTrialRecord, kChannelTrialEnd})
+                        kChannelControllerState, kChannelTrialRecord, kChannelTrialManifest, kChannelTrialEnd})
     longest = std::max(longest, std::strlen(c));
   return kMaxLcmChannelLength - longest;
 }

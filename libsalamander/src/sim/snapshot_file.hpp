@@ -24,10 +24,6 @@ struct Identity {
   std::string plugin_params;       ///< plugins only: ResolvedParamsYaml()
 };
 
-/// The model's values as canonical text, one "key value" line each (numbers as %.17g, which
-/// reads back to the same double): everything of ModelParams but `source` (where it was read).
-std::string ModelText(const ModelParams& model);
-
 /// The identity of a run: its trial config, model and controller (name; for a plugin also its
 /// version and resolved parameters, not the library file's bytes or path).
 Identity IdentityOf(const TrialConfig& config, const ModelParams& model, const Controller& controller);

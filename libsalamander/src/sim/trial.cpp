@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <thread>
 
 #include "salamander/files.hpp"
 #include "salamander/plugin_loader.hpp"
+#include "body/body_plan.hpp"
 #include "sim/snapshot_file.hpp"
 
 namespace salamander {
@@ -54,6 +56,76 @@ MetricsOptions TrialMetricsOptionsForPeriod(const TrialConfig& c, const ModelPar
   o.total_mass_kg = model.total_mass_kg();
   o.stimulation_end_s = c.stimulation_end_s;
   return o;
+}
+
+namespace {
+
+std::string FileName(const std::string& path) {
+  const auto s = path.rfind('/');
+  return s == std::string::npos ? path : path.substr(s + 1);
+}
+
+}  // namespace
+
+TrialRecord MakeTrialRecord(const TrialConfig& config, const ModelParams& model, const Controller& controller) {
+  TrialRecord rec;
+  rec.config_text = config.root.Dump();
+  rec.config_hash = HashText(rec.config_text);
+  rec.controller_name = controller.name();
+  if (const auto* plugin = dynamic_cast<const PluginController*>(&controller)) {
+    rec.controller_path = FileName(plugin->path());  // no machine path in a log (issue 14)
+    rec.controller_version = plugin->version();
+  }
+  rec.library_version = LibraryVersion();
+  std::ostringstream ms;
+  ms << "model " << FileName(model.source) << " (values " << ModelHash(model) << "): "
+     << model.segments.size() << " segments, " << JointNames().size() << " joints, " << MuscleNames().size()
+     << " muscles, total mass " << model.total_mass_kg() << " kg";
+  rec.model_summary = ms.str();
+  rec.seed = static_cast<int64_t>(config.sim.seed);
+  rec.foot_down_threshold_N = model.foot_down_threshold_bw * model.total_mass_kg() * body::kGravity;
+  rec.control_step_s = config.sim.control_step_s;
+  rec.telemetry_period_s = config.telemetry_period_s;
+  rec.segment_names = SegmentNames();
+  rec.joint_names = JointNames();
+  rec.muscle_names = MuscleNames();
+  return rec;
+}
+
+TrialManifest MakeTrialManifest(const TrialConfig& config, const ModelParams& model, const Controller& controller) {
+  TrialManifest m;
+  m.library_version = LibraryVersion();
+  m.trial_yaml = config.root.Dump();
+  m.trial_hash = HashText(m.trial_yaml);
+  m.model_hash = ModelHash(model);
+  // The loaded document, if it still gives these values (a caller may have changed them in code).
+  if (!model.yaml.empty()) {
+    try {
+      if (ModelHash(LoadModel(ConfigNode::LoadString(model.yaml, "model"))) == m.model_hash) m.model_yaml = model.yaml;
+    } catch (const std::exception&) {
+    }
+  }
+  m.model_file = FileName(model.source);
+  m.controller_name = controller.name();
+  m.controller_kind = "library";
+  if (const auto* plugin = dynamic_cast<const PluginController*>(&controller)) {
+    m.controller_kind = "plugin";
+    m.controller_version = plugin->version();
+    m.controller_file = FileName(plugin->path());
+    m.plugin_abi = static_cast<int32_t>(plugin->abi_version());
+    m.controller_params_yaml = plugin->ResolvedParamsYaml();
+    m.controller_params_hash = HashText(m.controller_params_yaml);
+  }
+  m.seed = std::to_string(config.sim.seed);
+  m.foot_down_threshold_N = model.foot_down_threshold_bw * model.total_mass_kg() * body::kGravity;
+  m.control_step_s = config.sim.control_step_s;
+  m.telemetry_period_s = config.telemetry_period_s;
+  return m;
+}
+
+void TelemetryObserver::OnStart(const TrialRecord& record, const TrialManifest& manifest) {
+  writer_->WriteRecord(record, 0);
+  writer_->WriteManifest(manifest, 0);
 }
 
 void TelemetryObserver::OnSample(const Sample& s,
@@ -308,6 +380,12 @@ Trial::Trial(const TrialConfig& config, const ModelParams& model, Controller& co
   if (m.snapshot_tick == 0)
     throw std::invalid_argument("snapshot time " + std::to_string(o.snapshot_at_s) +
                                 " s is before the end of the first control step");
+  // The record goes first, before the first sample (a resumed trial's log starts with it too).
+  {
+    const TrialRecord record = MakeTrialRecord(config, model, controller);
+    const TrialManifest manifest = MakeTrialManifest(config, model, controller);
+    for (auto* obs : o.observers) obs->OnStart(record, manifest);
+  }
   if (!o.resume_path.empty())
     m.Resume(std::move(resumed));
   else
