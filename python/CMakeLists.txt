@@ -30,7 +30,8 @@ add_dependencies(salamander_python salamander_lcmtypes_python)
 salamander_strict(salamander_python)
 
 # Installed beside the package's Python files; it finds libsalamander relative to itself.
-file(RELATIVE_PATH _sal_py_to_lib
-  ${CMAKE_INSTALL_PREFIX}/${SALAMANDER_PYTHON_INSTALL_DIR}/salamander ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
+get_filename_component(_sal_py_dest ${CMAKE_INSTALL_PREFIX}/${SALAMANDER_PYTHON_INSTALL_DIR}/salamander ABSOLUTE)
+get_filename_component(_sal_lib_dest ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR} ABSOLUTE)
+file(RELATIVE_PATH _sal_py_to_lib ${_sal_py_dest} ${_sal_lib_dest})
 set_target_properties(salamander_python PROPERTIES INSTALL_RPATH "$ORIGIN/${_sal_py_to_lib}")
 install(TARGETS salamander_python LIBRARY DESTINATION ${SALAMANDER_PYTHON_INSTALL_DIR}/salamander)

@@ -9,7 +9,7 @@ PKGS=(
   libsimbody-dev libsundials-dev libeigen3-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev
   liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk-headless default-jre
-  python3 python3-dev python3-numpy python3-matplotlib python3-venv python3-pytest pybind11-dev
+  python3 python3-dev python3-numpy python3-matplotlib python3-venv python3-pytest python3-yaml pybind11-dev
   xvfb xauth iproute2 util-linux procps
   clang-14 libclang-rt-14-dev
   valgrind

@@ -184,3 +184,77 @@ def test_arrays_are_copies():
     s["joint_angle_rad"][:] = 99
     assert not np.any(t.state()["joint_angle_rad"] == 99)
     assert len(t.segment_names) == 23 and len(t.joint_names) == 27
+
+
+# --- a controller written in Python that re-implements the prescribed plugin ------------------
+
+AXIAL = ("neck", "trunk4", "trunk3", "trunk2", "trunk1", "trunk0", "tail7", "tail6", "tail5", "tail4", "tail3",
+         "tail2", "tail1", "tail0")
+LIMBS = ("lf", "rf", "lh", "rh")
+
+
+def prescribed_walking(p, muscle_names):
+    """The prescribed plugin's pattern (docs/prescribed.md, Eqs. 2-3) for a straight walk, in
+    Python with math.sin: a callable for salamander.Trial(controller=...)."""
+    assert p["gait"] == "walking" and p["turn_strategy"] == "none"
+    assert not p["axial_phases"] and not p["axial_amplitudes"] and not p["limb_phases"]
+    lag_h = p["walk_hind_lag"]
+    axial_phase = [lag_h + 0.5] + [lag_h * (i - 1) / 4.0 for i in range(1, 6)] + [lag_h + 0.5] * 8
+    limb_phase = (0.0, 0.5, 0.5 + lag_h, lag_h)
+    drives = {}  # muscle -> (kind, amplitude, offset, lag); kind "const", "ep" (Eq. 2), "er" (Eq. 3)
+    for j, joint in enumerate(AXIAL):
+        amp = p["tail_amplitude"] if j >= 6 else p["axial_amplitude"]
+        lag = axial_phase[j] + p["axial_phase_offset"]
+        drives[joint + "_left"] = ("ep", amp, p["axial_offset"], lag)
+        drives[joint + "_right"] = ("ep", amp, p["axial_offset"], lag + 0.5)
+    for l, limb in enumerate(LIMBS):
+        s = p["fore_amplitude_scale"] if l < 2 else p["hind_amplitude_scale"]
+        lag, lift = limb_phase[l], limb_phase[l] - p["abductor_lead"]
+        drives[limb + "_extensor"] = ("const", 0.0, p["knee_tonic"], 0.0)
+        drives[limb + "_flexor"] = ("const", 0.0, p["knee_tonic"], 0.0)
+        drives[limb + "_protractor"] = ("ep", s * p["protractor_amplitude"], p["protractor_offset"], lag)
+        drives[limb + "_retractor"] = ("er", s * p["retractor_amplitude"], p["retractor_offset"], lag)
+        drives[limb + "_abductor"] = ("ep", s * p["abductor_amplitude"], p["abductor_offset"], lift)
+        drives[limb + "_adductor"] = ("er", s * p["adductor_amplitude"], p["adductor_offset"], lift)
+    table = [drives[n] for n in muscle_names]
+    f, onset, half = p["frequency_Hz"], p["onset_s"], p["rectify"] == "half"
+
+    def frac(x):
+        r = x - math.floor(x)
+        return 0.0 if r >= 1.0 else r
+
+    def walking(sensors):
+        t = sensors["time_s"]
+        w = max(0.0, t / onset) if onset > 0 and t < onset else 1.0
+        out = []
+        for kind, amp, offset, lag in table:
+            e = offset
+            if kind != "const":
+                s = math.sin(2 * math.pi * frac(f * t - lag))
+                c = s * s * s  # as the plugin: x ** 3 may round differently, and walking amplifies it
+                r = w * ((c if c > 0 else 0.0) if half else abs(c))
+                e += amp * r if kind == "ep" else amp * (1.0 - r)
+            out.append(min(max(e, 0.0), 1.0))
+        return out
+
+    return walking
+
+
+def test_a_python_prescribed_walk_gives_the_plugins_trajectory():
+    import yaml
+    plugin_log, python_log = out("prescribed_plugin.lcmlog"), out("prescribed_python.lcmlog")
+    plugin = salamander.Trial("walking", duration_s=1.0, seed=1, log=plugin_log)
+    plugin.run()
+    params = yaml.safe_load(salamander.log.read(plugin_log).manifest["controller_params_yaml"])
+    python = salamander.Trial("walking", duration_s=1.0, seed=1, log=python_log,
+                              controller=prescribed_walking(params, plugin.muscle_names))
+    r = python.run()
+    assert r["status"] == "ok", r["diagnosis"]
+    a, b = plugin.samples(), python.samples()
+    assert len(a["time_s"]) == len(b["time_s"]) == 201
+    worst = 0.0
+    for key in ("com_m", "joint_angle_rad", "joint_rate_rad_s", "segment_position_m", "activation", "foot_force_N"):
+        d = float(np.max(np.abs(a[key] - b[key])))
+        worst = max(worst, d)
+        assert d <= 1e-9, (key, d)
+    print("largest difference over every logged sample: %g" % worst)
