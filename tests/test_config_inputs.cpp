@@ -318,7 +318,13 @@ TEST(ConfigLookup, ANameIsNeverTakenFromTheCurrentDirectory) {
     EXPECT_EQ(FindConfigFile("model/salamander"), SALAMANDER_SOURCE_DIR "/config/model/salamander.yaml");
     // Written as a path, it is the file in the current directory.
     EXPECT_EQ(FindConfigFile("./standing.yaml"), "./standing.yaml");
-    EXPECT_EQ(FindConfigFile("standing.yaml"), "standing.yaml");
+    // A name with its extension is the name, and the unused file here is pointed out.
+    std::string note;
+    EXPECT_EQ(FindConfigFile("standing.yaml", &note), SALAMANDER_SOURCE_DIR "/config/trials/standing.yaml");
+    EXPECT_CONTAINS(note, "the file standing.yaml in the current directory is not used: write ./standing.yaml");
+    note.clear();
+    EXPECT_EQ(FindConfigFile("walking.yaml", &note), SALAMANDER_SOURCE_DIR "/config/trials/walking.yaml");
+    EXPECT_EQ(note, "");
     EXPECT_EQ(FindConfigFile("./trials/standing.yaml"), "./trials/standing.yaml");
     // A name not in the config folders is not found, even though the current directory has it.
     ::setenv("SALAMANDER_CONFIG_PATH", (dir + "/nowhere").c_str(), 1);
@@ -326,7 +332,8 @@ TEST(ConfigLookup, ANameIsNeverTakenFromTheCurrentDirectory) {
       FindConfigFile("standing");
       ADD_FAILURE() << "a bare name was found outside the config folders";
     } catch (const std::runtime_error& e) {
-      EXPECT_CONTAINS(std::string(e.what()), "config 'standing' not found; tried:");
+      EXPECT_CONTAINS(std::string(e.what()), "config 'standing' not found; trial configs: none "
+                                             "(salamander-sim --list-configs); tried:");
       EXPECT_CONTAINS(std::string(e.what()), dir + "/nowhere/standing.yaml");
       EXPECT_CONTAINS(std::string(e.what()), "write a file in the current directory as ./standing.yaml");
       EXPECT_FALSE(Contains(e.what(), "\n  standing")) << e.what();
@@ -337,8 +344,10 @@ TEST(ConfigLookup, ANameIsNeverTakenFromTheCurrentDirectory) {
 }
 
 TEST(ConfigLookup, PathOrName) {
-  for (const char* p : {"/abs/x", "./x", "../x", "x.yaml", "dir/x.yaml", "x.yml"}) EXPECT_TRUE(IsConfigPath(p)) << p;
-  for (const char* n : {"walking", "trials/walking", "model/salamander", "yaml", ".yaml"}) EXPECT_FALSE(IsConfigPath(n)) << n;
+  for (const char* p : {"/abs/x", "./x", "../x", "dir/x.yaml", "dir/x.yml", "./x.yaml"}) EXPECT_TRUE(IsConfigPath(p)) << p;
+  // A name may carry its extension (issue 20): "x.yaml" is the name x.
+  for (const char* n : {"walking", "trials/walking", "model/salamander", "yaml", ".yaml", "x.yaml", "x.yml"})
+    EXPECT_FALSE(IsConfigPath(n)) << n;
   ::setenv("SALAMANDER_CONFIG_PATH", "/first:/second", 1);
   const auto dirs = ConfigSearchPath();
   ASSERT_GE(dirs.size(), 2u);

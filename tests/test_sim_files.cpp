@@ -317,8 +317,27 @@ TEST(SimConfigLookup, ABareNameIgnoresTheCurrentDirectory) {
   // Written as a path, it is the file in the current directory.
   EXPECT_EQ(as_path.rc, 1) << as_path.out;
   EXPECT_CONTAINS(as_path.out, "./standing.yaml:1: unknown key 'trial.bogus_from_cwd'");
-  EXPECT_EQ(as_yaml.rc, 1) << as_yaml.out;
-  EXPECT_CONTAINS(as_yaml.out, "standing.yaml:1: unknown key 'trial.bogus_from_cwd'");
+  // A name written with its extension is still the name (issue 20), never the file here; the
+  // file of that name here is pointed out, since it may be the one the user meant.
+  EXPECT_EQ(as_yaml.rc, 0) << as_yaml.out;
+  EXPECT_CONTAINS(as_yaml.out, "# trial: " + kStanding);
+  EXPECT_CONTAINS(as_yaml.out, "note: --config 'standing.yaml' is the config name 'standing' (" + kStanding +
+                                   "); the file standing.yaml in the current directory is not used: write "
+                                   "./standing.yaml for it");
+}
+
+TEST(SimConfigLookup, ListConfigsAndTheNotFoundErrorNameTheTrials) {
+  const RunResult r = Sim("--list-configs");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_CONTAINS(r.out, "walking ");
+  EXPECT_CONTAINS(r.out, "Walking on ground (Harischandra et al. 2010, Fig. 6): the prescribed pattern generators");
+  EXPECT_CONTAINS(r.out, "cpg-swimming ");
+  EXPECT_CONTAINS(r.out, "(folders searched, in order: " SALAMANDER_SOURCE_DIR "/config");
+  const RunResult bad = Sim("--config walkng --duration 0.1");
+  EXPECT_EQ(bad.rc, 1) << bad.out;
+  EXPECT_CONTAINS(bad.out, "config 'walkng' not found; trial configs: cpg-swimming, cpg-transition, cpg-walking, "
+                           "standing, swimming, swimming-turn,");
+  EXPECT_CONTAINS(bad.out, "(salamander-sim --list-configs)");
 }
 
 TEST(SimConfigLookup, HelpNamesTheFoldersInOrder) {

@@ -177,4 +177,26 @@ TEST(TrialApi, ManifestCarriesTheModelTextOnlyWhenItIsTrue) {
   EXPECT_NE(r.model_summary.find(n.model_hash), std::string::npos) << r.model_summary;
 }
 
+// A callback is a controller too (FunctionController): stepped like any other, its declared
+// period reaching the samples.
+TEST(TrialApi, FunctionControllerIsSteppedAndDeclaresItsPeriod) {
+  int calls = 0;
+  salamander::FunctionController c(
+      "callback",
+      [&](const salamander::Sensors& s, std::vector<double>& e) {
+        ++calls;
+        e.assign(e.size(), s.time_s < 1 ? 0.1 : 0.0);
+      },
+      0.4);
+  const salamander::TrialResult r = salamander::RunTrial(Config(0.02), Model(), c);
+  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(calls, 20);
+  EXPECT_EQ(r.samples.back().gait_period_s, 0.4);
+  EXPECT_EQ(r.samples.back().activation[0], 0.1);
+  const salamander::ControllerSetup setup = salamander::ControllerSetupFor(Config(0.02));
+  EXPECT_EQ(setup.muscle_names.size(), 52u);
+  EXPECT_EQ(setup.joint_names.size(), 27u);
+  EXPECT_EQ(setup.control_step_s, 1e-3);
+}
+
 }  // namespace

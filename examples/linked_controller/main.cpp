@@ -15,6 +15,7 @@
 #include "salamander/metrics.hpp"
 #include "salamander/model.hpp"
 #include "salamander/trial.hpp"
+#include "salamander/trial_spec.hpp"
 
 namespace {
 
@@ -58,8 +59,13 @@ class AlternatingLimbs : public salamander::Controller {
     steps_ = 0;
     phase_ = 0;
   }
+  // The gait period gives the metrics their cycle (stance and swing are cut by it).
+  salamander::ControllerGait Gait() const override {
+    salamander::ControllerGait g;
+    g.period_s = 1.0 / frequency_Hz_;
+    return g;
+  }
   std::vector<std::pair<std::string, double>> Telemetry() const override {
-    // "frequency_Hz" gives the metrics their cycle period.
     return {{"frequency_Hz", frequency_Hz_}, {"phase_rad", std::fmod(phase_, 2 * M_PI)}};
   }
   std::string name() const override { return "alternating_limbs"; }
@@ -89,12 +95,8 @@ int main(int argc, char** argv) {
     const salamander::ModelParams model =
         salamander::LoadModelFile(salamander::FindConfigFile("model/salamander"));
 
-    salamander::ControllerSetup setup;
-    setup.muscle_names = salamander::MuscleNames();
-    setup.joint_names = salamander::JointNames();
-    setup.control_step_s = cfg.sim.control_step_s;
-    setup.seed = cfg.sim.seed;
-    AlternatingLimbs controller(setup, /*frequency_Hz=*/1.0, /*swing=*/0.3, /*posture=*/0.2);
+    AlternatingLimbs controller(salamander::ControllerSetupFor(cfg), /*frequency_Hz=*/1.0, /*swing=*/0.3,
+                                /*posture=*/0.2);
 
     const salamander::TrialResult r = salamander::RunTrial(cfg, model, controller);
     std::printf("controller '%s' stepped %ld times; status %s%s%s\n", controller.name().c_str(),

@@ -153,6 +153,23 @@ class PythonController : public Controller {
       throw ControllerError("Python controller '" + name_ + "' raised " + e.what());
     }
   }
+  // The callable's `gait_period_s` attribute, if it has one (the metrics cut cycles by it).
+  ControllerGait Gait() const override {
+    py::gil_scoped_acquire gil;
+    ControllerGait g;
+    if (py::hasattr(fn_, "gait_period_s")) {
+      try {
+        g.period_s = fn_.attr("gait_period_s").cast<double>();
+      } catch (const py::error_already_set& e) {
+        throw ControllerError("Python controller '" + name_ + "': gait_period_s is not a number: " + e.what());
+      } catch (const py::cast_error&) {
+        throw ControllerError("Python controller '" + name_ + "': gait_period_s is not a number");
+      }
+      if (!(std::isfinite(g.period_s) && g.period_s >= 0))
+        throw ControllerError("Python controller '" + name_ + "': gait_period_s must be a number >= 0");
+    }
+    return g;
+  }
   std::string name() const override { return name_; }
 
  private:
@@ -261,11 +278,6 @@ class PyTrial {
   void Build() {
     resolved_ = std::make_unique<ResolvedTrial>(ResolveTrial(spec_));
     const TrialConfig& cfg = resolved_->config;
-    ControllerSetup setup;
-    setup.muscle_names = MuscleNames();
-    setup.joint_names = JointNames();
-    setup.control_step_s = cfg.sim.control_step_s;
-    setup.seed = cfg.sim.seed;
     if (!controller_obj_.is_none() && !py::isinstance<py::str>(controller_obj_)) {
       if (!PyCallable_Check(controller_obj_.ptr()))
         throw std::invalid_argument("controller: expected None, a plugin name or path, or a callable; found " +
@@ -274,8 +286,7 @@ class PyTrial {
       if (py::hasattr(controller_obj_, "__name__")) name = py::str(controller_obj_.attr("__name__"));
       controller_ = std::make_unique<PythonController>(controller_obj_, name);
     } else {
-      controller_ = std::make_unique<PluginController>(
-          ResolveTrialPlugin(cfg), cfg.has_controller_section ? &cfg.controller_section : nullptr, setup);
+      controller_ = LoadTrialPlugin(cfg);
     }
     TrialOptions opt;
     if (!log_.empty()) {

@@ -258,3 +258,19 @@ def test_a_python_prescribed_walk_gives_the_plugins_trajectory():
         worst = max(worst, d)
         assert d <= 1e-9, (key, d)
     print("largest difference over every logged sample: %g" % worst)
+
+
+def test_a_python_controller_may_declare_its_gait_period():
+    log = out("gait_period.lcmlog")
+
+    def pattern(sensors):
+        return [0.0] * 52
+    pattern.gait_period_s = 0.25
+    salamander.Trial("standing", duration_s=0.02, controller=pattern, log=log).run()
+    assert np.all(salamander.log.read(log).gait_period_s == 0.25)
+
+    def broken(sensors):
+        return [0.0] * 52
+    broken.gait_period_s = "soon"
+    r = salamander.Trial("standing", duration_s=0.02, controller=broken).run()
+    assert r["status"] == "controller_failed" and "gait_period_s is not a number" in r["diagnosis"]

@@ -34,8 +34,8 @@ const char* kHelp = R"(usage: salamander-sim --config FILE|NAME [options]
 
 Runs one trial of the salamander model and prints a summary.
 
-  --config FILE|NAME     trial file (a path: absolute, ./ or ../, or ending in .yaml), or a
-                         name looked up in the config folders below (e.g. walking)
+  --config FILE|NAME     trial file (a path: absolute, ./ or ../, or a folder and .yaml), or a
+                         name looked up in the config folders below (e.g. walking, walking.yaml)
   --model FILE|NAME      model file or name (default: model/salamander)
   --controller NAME|PATH controller plugin; replaces the config's controller section
                          (its parameters take their defaults unless --set gives them)
@@ -55,6 +55,7 @@ Runs one trial of the salamander model and prints a summary.
   --resume FILE          continue a trial from a snapshot (same config, model and controller)
   --print-config         print the resolved config (trial, plugin parameters, model) and exit
   --list-plugins         list the controller plugins found, with the search path
+  --list-configs         list the trial configs found by name, each with its first sentence
   --describe-plugin NAME|PATH  print a plugin's declared parameters (name, type, unit,
                          default, range) as a Markdown table
   --plugin-timeout S     the longest one call into the controller plugin may take (default
@@ -78,7 +79,7 @@ parameters are checked on loading (exit 1 if malformed), and its texts are print
 control characters escaped (\xNN).
 
 Configs (--config, --model): a config or model given by name (no leading /,
-./ or ../, not ending in .yaml or .yml; e.g. walking, trials/walking, model/salamander) is
+./ or ../, no folder with .yaml or .yml; e.g. walking, walking.yaml, trials/walking) is
 looked up as DIR/NAME.yaml, then DIR/trials/NAME.yaml, in these folders in order: each folder
 of SALAMANDER_CONFIG_PATH (colon-separated), the source tree's config/ (only when running from
 the build tree), <prefix>/share/salamander/config. Never in the current directory: write a
@@ -120,7 +121,7 @@ struct Args {
   std::vector<std::string> sets;
   std::string duration, seed;  // as given; checked by the config loader against the key table
   double realtime = 0, snapshot_at = -1, plugin_timeout = kDefaultPluginCallTimeoutS;
-  bool print_config = false, list_plugins = false, quiet = false;
+  bool print_config = false, list_plugins = false, list_configs = false, quiet = false;
   std::string describe_plugin;
 };
 
@@ -197,6 +198,7 @@ Args Parse(int argc, char** argv, bool* done) {
     else if (f == "--resume") a.resume = value();
     else if (f == "--print-config") a.print_config = true;
     else if (f == "--list-plugins") a.list_plugins = true;
+    else if (f == "--list-configs") a.list_configs = true;
     else if (f == "--describe-plugin") a.describe_plugin = value();
     else if (f == "--plugin-timeout") {
       a.plugin_timeout = ParseNumber(f, value());
@@ -254,6 +256,17 @@ int Run(int argc, char** argv) {
   guard.stop_flag = &g_stop;
   guard.program = "salamander-sim";
   InstallPluginGuard(guard);
+  if (a.list_configs) {
+    const auto configs = ListTrialConfigs();
+    size_t w = 0;
+    for (const auto& c : configs) w = std::max(w, c.name.size());
+    for (const auto& c : configs)
+      std::printf("%-*s  %s\n", static_cast<int>(w), c.name.c_str(), c.summary.c_str());
+    std::printf("(folders searched, in order:");
+    for (const auto& d : ConfigSearchPath()) std::printf(" %s", d.c_str());
+    std::printf(")\n");
+    return 0;
+  }
   if (a.list_plugins) {
     const std::vector<std::string> dirs = PluginSearchPath();
     const std::vector<std::string> builtin = BuiltinPluginDirs();
@@ -306,6 +319,7 @@ int Run(int argc, char** argv) {
   spec.duration_s = a.duration;
   spec.seed = a.seed;
   const ResolvedTrial trial = ResolveTrial(spec);
+  for (const auto& n : trial.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
   const TrialConfig& cfg = trial.config;
   const std::string& config_path = trial.config_path;
   if (a.snapshot_at >= 0) {
@@ -336,13 +350,8 @@ int Run(int argc, char** argv) {
                   {{"--log", a.log, true}, {"--lcm-url", LcmUrlLogPath(a.lcm_url), true},
                    {"--summary-json", a.summary_json}, {"--timing-json", a.timing_json}, {"--snapshot", a.snapshot}});
 
-  ControllerSetup setup;
-  setup.muscle_names = MuscleNames();
-  setup.joint_names = JointNames();
-  setup.control_step_s = cfg.sim.control_step_s;
-  setup.seed = cfg.sim.seed;
   PluginController controller(plugin_path, cfg.has_controller_section ? &cfg.controller_section : nullptr,
-                              setup);
+                              ControllerSetupFor(cfg));
 
   const std::string resolved = cfg.root.Dump();
   if (a.print_config) {

@@ -66,8 +66,9 @@ TrialConfig LoadTrialConfigString(const std::string& text, const std::string& so
                                   const std::vector<std::string>& sets = {});
 
 /// True if `spec` of --config/--model is a path (used as written, relative to the current
-/// directory): it is absolute, starts with "./" or "../", or ends in ".yaml" or ".yml".
-/// Anything else is a name ("walking", "trials/walking", "model/salamander").
+/// directory): it is absolute, starts with "./" or "../", or has a folder and ends in ".yaml" or
+/// ".yml" (config/trials/walking.yaml). Anything else is a name ("walking", "trials/walking",
+/// "model/salamander"); "walking.yaml" is the name walking.
 bool IsConfigPath(const std::string& spec);
 
 /// The folders a config name is looked up in, in order: each of SALAMANDER_CONFIG_PATH
@@ -78,7 +79,17 @@ std::vector<std::string> ConfigSearchPath();
 /// Finds a config: a path (IsConfigPath) as written; a name as DIR/NAME.yaml, then
 /// DIR/trials/NAME.yaml for each DIR of ConfigSearchPath(). @throws std::runtime_error listing
 /// what was tried.
-std::string FindConfigFile(const std::string& name_or_path);
+/// A name may carry its extension ("walking.yaml" = walking). If a file of that name sits in the
+/// current directory (it is never used), `note` receives a sentence saying so.
+std::string FindConfigFile(const std::string& name_or_path, std::string* note = nullptr);
+
+/// A trial config found by name: its name, file, and the first sentence of its leading comment.
+struct TrialConfigInfo {
+  std::string name, path, summary;
+};
+/// Every trials/NAME.yaml in the config folders (ConfigSearchPath order; the first of a name
+/// wins, as in FindConfigFile), sorted by name within a folder.
+std::vector<TrialConfigInfo> ListTrialConfigs();
 
 /// Receives the trial's record (once, before the first sample), every recorded sample (at the
 /// telemetry period) and the trial's end.
@@ -129,7 +140,6 @@ struct TrialOptions {
   /// model or controller (a plugin's name, version and resolved parameters; another
   /// Controller's name()).
   std::string resume_path;
-  double duration_override_s = -1;
 };
 
 /// How a trial ended. One enum with one string form (StatusName), used by the summary, the

@@ -2,10 +2,13 @@
 /// @file trial_spec.hpp  A trial as a user names it (config, model, controller, overrides), and
 /// what every host derives from it the same way: the resolved config and model.
 /// salamander-sim and the Python bindings both use it (the log's record is Trial's own).
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "salamander/controller.hpp"
+#include "salamander/plugin_loader.hpp"
 #include "salamander/model.hpp"
 #include "salamander/telemetry.hpp"
 #include "salamander/trial.hpp"
@@ -27,6 +30,9 @@ struct ResolvedTrial {
   std::string config_path;
   ModelParams model;
   std::string model_path;
+  /// Sentences a host should show (a file of a config's name in the current directory that is
+  /// not used, FindConfigFile).
+  std::vector<std::string> notes;
 };
 
 /// Finds and loads the trial and the model. The controller replacement (its parameters at
@@ -34,6 +40,36 @@ struct ResolvedTrial {
 /// applied to the document and checked by the loader like the file's own keys.
 /// @throws ConfigError (file:line, or the argument), std::runtime_error for a config not found.
 ResolvedTrial ResolveTrial(const TrialSpec& spec);
+
+/// What a controller is told for this trial: the model's muscle and joint names, the control
+/// step and the seed of `config`.
+ControllerSetup ControllerSetupFor(const TrialConfig& config);
+
+/// The trial's plugin (controller.plugin, resolved as ResolveTrialPlugin does), created with
+/// its section of the config. `note` receives the shadowing note, if any.
+/// @throws PluginError, ConfigError.
+std::unique_ptr<PluginController> LoadTrialPlugin(const TrialConfig& config, PluginNote* note = nullptr);
+
+/// A controller given as a function (a callback): for hosts and tests that need no class.
+class FunctionController : public Controller {
+ public:
+  using StepFunction = std::function<void(const Sensors&, std::vector<double>&)>;
+  /// `gait_period_s` is what Gait() declares (0: none).
+  FunctionController(std::string name, StepFunction step, double gait_period_s = 0)
+      : name_(std::move(name)), step_(std::move(step)), period_s_(gait_period_s) {}
+  void Step(const Sensors& sensors, std::vector<double>& activations) override { step_(sensors, activations); }
+  ControllerGait Gait() const override {
+    ControllerGait g;
+    g.period_s = period_s_;
+    return g;
+  }
+  std::string name() const override { return name_; }
+
+ private:
+  std::string name_;
+  StepFunction step_;
+  double period_s_;
+};
 
 
 }  // namespace salamander

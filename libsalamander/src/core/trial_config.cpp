@@ -1,15 +1,19 @@
 // Trial files: parsing, defaults, --set overrides and lookup by name. No Simbody here, so
 // the config fuzzers can link it alone.
+#include <dirent.h>
 #include <dlfcn.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <climits>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <set>
 #include <sstream>
 
 #include "salamander/telemetry.hpp"
@@ -261,13 +265,67 @@ TrialConfig LoadTrialConfigString(const std::string& text, const std::string& so
   return FromRoot(ConfigNode::LoadString(text, source), source, sets);
 }
 
+namespace {
+
+bool EndsWith(const std::string& s, const char* suffix) {
+  const size_t n = std::strlen(suffix);
+  return s.size() > n && s.compare(s.size() - n, n, suffix) == 0;
+}
+
+// "walking.yaml" -> "walking" (a name written with its extension); anything else unchanged.
+std::string StripYamlExtension(const std::string& spec) {
+  if (EndsWith(spec, ".yaml")) return spec.substr(0, spec.size() - 5);
+  if (EndsWith(spec, ".yml")) return spec.substr(0, spec.size() - 4);
+  return spec;
+}
+
+// The first sentence of a config file's leading comment ("" if none).
+std::string FirstSentence(const std::string& path) {
+  std::ifstream in(path);
+  std::string text, line;
+  while (std::getline(in, line) && text.size() < 2000) {
+    const auto p = line.find_first_not_of(" \t");
+    if (p == std::string::npos || line[p] != '#') break;
+    std::string body = line.substr(p + 1);
+    const auto b = body.find_first_not_of(' ');
+    if (b == std::string::npos) break;  // an empty comment line ends the paragraph
+    text += (text.empty() ? "" : " ") + body.substr(b);
+  }
+  // A sentence ends at ". " before a capital letter ("et al. 2010" and "Fig. 6" do not end one).
+  for (size_t dot = text.find(". "); dot != std::string::npos; dot = text.find(". ", dot + 1))
+    if (dot + 2 < text.size() && std::isupper(static_cast<unsigned char>(text[dot + 2])))
+      return text.substr(0, dot + 1);
+  return text;
+}
+
+}  // namespace
+
 bool IsConfigPath(const std::string& spec) {
-  auto ends_with = [&](const char* suffix) {
-    const size_t n = std::strlen(suffix);
-    return spec.size() > n && spec.compare(spec.size() - n, n, suffix) == 0;
-  };
-  return spec.rfind("/", 0) == 0 || spec.rfind("./", 0) == 0 || spec.rfind("../", 0) == 0 ||
-         ends_with(".yaml") || ends_with(".yml");
+  if (spec.rfind("/", 0) == 0 || spec.rfind("./", 0) == 0 || spec.rfind("../", 0) == 0) return true;
+  // A file name with a folder (config/trials/walking.yaml); "walking.yaml" alone is a name.
+  return spec.find('/') != std::string::npos && (EndsWith(spec, ".yaml") || EndsWith(spec, ".yml"));
+}
+
+std::vector<TrialConfigInfo> ListTrialConfigs() {
+  std::vector<TrialConfigInfo> out;
+  std::set<std::string> seen;
+  for (const auto& d : ConfigSearchPath()) {
+    std::vector<std::string> names;
+    if (DIR* dir = opendir((d + "/trials").c_str())) {
+      while (dirent* e = readdir(dir)) {
+        const std::string n = e->d_name;
+        if (EndsWith(n, ".yaml") && IsFile(d + "/trials/" + n)) names.push_back(n.substr(0, n.size() - 5));
+      }
+      closedir(dir);
+    }
+    std::sort(names.begin(), names.end());
+    for (const auto& n : names) {
+      if (!seen.insert(n).second) continue;  // the first folder's wins, as in the lookup
+      const std::string path = d + "/trials/" + n + ".yaml";
+      out.push_back({n, path, FirstSentence(path)});
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> ConfigSearchPath() {
@@ -285,25 +343,37 @@ std::vector<std::string> ConfigSearchPath() {
   return dirs;
 }
 
-std::string FindConfigFile(const std::string& spec) {
+std::string FindConfigFile(const std::string& spec, std::string* note) {
   if (spec.empty()) throw std::runtime_error("empty config name");
   if (IsConfigPath(spec)) {
     // Used as written; LoadFile reports what is wrong with it (missing, a directory, ...).
     return spec;
   }
   // A name is never looked up in the current directory: a file there must not replace the
-  // project's config (a config can name a plugin to load).
+  // project's config (a config can name a plugin to load). "walking.yaml" is the name walking.
+  const std::string name = StripYamlExtension(spec);
+  const std::string local = name + (EndsWith(spec, ".yml") ? ".yml" : ".yaml");
   std::vector<std::string> tried;
   for (const auto& d : ConfigSearchPath())
-    for (const std::string& c : {d + "/" + spec + ".yaml", d + "/trials/" + spec + ".yaml"}) {
-      if (IsFile(c)) return c;
+    for (const std::string& c : {d + "/" + name + ".yaml", d + "/trials/" + name + ".yaml"}) {
+      if (IsFile(c)) {
+        // A file of that name where the user stands is not used: say so, since it may be the
+        // one they meant (a stat, never a read).
+        if (note && IsFile(local))
+          *note = "'" + spec + "' is the config name '" + name + "' (" + c + "); the file " + local +
+                  " in the current directory is not used: write ./" + local + " for it";
+        return c;
+      }
       tried.push_back(c);
     }
   std::string t;
   for (const auto& x : tried) t += "\n  " + x;
-  throw std::runtime_error("config '" + spec + "' not found; tried:" + t +
+  std::string known;
+  for (const auto& info : ListTrialConfigs()) known += (known.empty() ? "" : ", ") + info.name;
+  throw std::runtime_error("config '" + spec + "' not found; trial configs: " + (known.empty() ? "none" : known) +
+                           " (salamander-sim --list-configs); tried:" + t +
                            "\n(a name is looked up only in these folders; write a file in the current "
-                           "directory as ./" + spec + ".yaml)");
+                           "directory as ./" + local + ")");
 }
 
 }  // namespace salamander

@@ -360,7 +360,7 @@ Trial::Trial(const TrialConfig& config, const ModelParams& model, Controller& co
   m.r.foot_down_threshold_N = m.sim.foot_down_threshold_N();
   m.r.sim_description = m.sim.Describe();
   const double dt = config.sim.control_step_s;
-  m.duration = o.duration_override_s > 0 ? o.duration_override_s : config.duration_s;
+  m.duration = config.duration_s;
   m.n_ticks = static_cast<int64_t>(std::llround(m.duration / dt));
   m.period = static_cast<int64_t>(std::llround(config.telemetry_period_s / dt));
   if (!(m.duration <= kMaxTrialDurationS) || m.n_ticks < 1) {
