@@ -103,3 +103,36 @@ def test_the_log_names_files_not_folders():
     m2 = salamander.log.read(log2).manifest
     assert m2["controller_kind"] == "library" and m2["controller_file"] == "" and m2["plugin_abi"] == 0
     assert m2["model_hash"] == m["model_hash"] and m2["model_yaml"] == m["model_yaml"]
+
+
+def test_analyze_tells_what_a_file_is_and_takes_several_logs():
+    text = os.path.join(OUT, "notes.txt")
+    with open(text, "w") as f:
+        f.write("these are my notes, not a log\n")
+    a = run([ANALYZE, text])
+    assert a.returncode == 1 and "log '%s' is not an LCM log (bad sync word" % text in a.stderr, a.stderr
+    a = run([ANALYZE, OUT])
+    assert a.returncode == 1 and "log '%s' is a directory, not an LCM log" % OUT in a.stderr, a.stderr
+
+    other = os.path.join(OUT, "other-prefix.lcmlog")
+    p = run([SIM, "--config", "standing", "--duration", "0.05", "--quiet", "--log", other,
+             "--set", "telemetry.channel_prefix=OTHER_"])
+    assert p.returncode == 0, p.stderr
+    a = run([ANALYZE, other])
+    assert a.returncode == 1 and "without a SAL_TRIAL_RECORD" in a.stderr and "try --prefix OTHER_" in a.stderr, a.stderr
+    assert run([ANALYZE, other, "--prefix", "OTHER_"]).returncode == 0
+
+    logs = []
+    for seed in (1, 2):
+        logs.append(os.path.join(OUT, "stand-%d.lcmlog" % seed))
+        assert run([SIM, "--config", "standing", "--duration", "0.05", "--seed", str(seed), "--quiet", "--log",
+                    logs[-1]]).returncode == 0
+    both, one = os.path.join(OUT, "both.json"), os.path.join(OUT, "one.json")
+    a = run([ANALYZE, logs[0], logs[1], "--json", both])
+    assert a.returncode == 0, a.stderr
+    assert a.stdout.count("log %s:" % logs[0]) == 1 and a.stdout.count("log %s:" % logs[1]) == 1
+    got = load_json(both)
+    assert isinstance(got, list) and len(got) == 2
+    for log, result in zip(logs, got):
+        assert run([ANALYZE, log, "--json", one]).returncode == 0
+        assert load_json(one) == result

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -13,12 +14,13 @@
 
 namespace {
 
-const char* kHelp = R"(usage: salamander-analyze LOG [--json FILE] [--prefix SAL_] [--model NAME|FILE]
+const char* kHelp = R"(usage: salamander-analyze LOG... [--json FILE] [--prefix SAL_] [--model NAME|FILE]
 
 Reads an LCM log of a trial and prints speed, distance, heading change, duty factor per limb,
 the feet-down histogram, stance and swing durations per limb (the mean, and every complete
 phase in the cycle window), uprightness and cost of transport: as a table, and with --json FILE
-as JSON with the same stable keys as salamander-sim --summary-json (docs/metrics.md). The cycle
+as JSON with the same stable keys as salamander-sim --summary-json (docs/metrics.md). Several
+logs give one block each, and one JSON list of their objects (one log: one object). The cycle
 period, environment and turning window come from the trial record in the log.
 
 The model (body length and mass for speed in body lengths and the cost of transport) comes
@@ -32,15 +34,26 @@ last whole event, with a warning on stderr ("log 'LOG' is cut short after event 
 corrupt log (bad framing before the end of the file) is an error naming the byte offset, the
 event and what was wrong (docs/telemetry.md, "Corrupt and cut-short logs").
 
+A file that is not an LCM log (a folder, a text file) says so; an LCM log without the trial
+record of --prefix names the prefixes whose record it holds.
+
 exit status: 0 ok (also for a log cut short); 1 bad input (missing, unreadable or corrupt log,
-no trial record, no samples, bad option, output not writable).
+not an LCM log, no trial record, no samples, bad option, output not writable).
 )";
 
 std::string g_log;  // the log being analysed, for error messages
 
-int Run(int argc, char** argv) {
-  std::string log, json, prefix = salamander::kDefaultChannelPrefix, model = "model/salamander";
+struct Options {
+  std::string prefix = salamander::kDefaultChannelPrefix, model = "model/salamander";
   bool model_given = false;
+};
+
+std::string AnalyzeOne(const std::string& log, const Options& opt);
+
+int Run(int argc, char** argv) {
+  std::string json;
+  std::vector<std::string> logs;
+  Options opt;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -54,21 +67,75 @@ int Run(int argc, char** argv) {
       std::cout << "salamander-analyze " << salamander::LibraryVersion() << "\n";
       return 0;
     } else if (a == "--json") json = value();
-    else if (a == "--prefix") prefix = value();
+    else if (a == "--prefix") opt.prefix = value();
     else if (a == "--model") {
-      model = value();
-      model_given = true;
+      opt.model = value();
+      opt.model_given = true;
     }
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-    else log = a;
+    else logs.push_back(a);
   }
-  if (log.empty()) throw std::invalid_argument("no log given (see --help)");
-  g_log = log;
+  if (logs.empty()) throw std::invalid_argument("no log given (see --help)");
+  // One result per log: text blocks, and with --json one object (one log) or a list of them.
+  std::vector<std::string> results;
+  for (const std::string& log : logs) {
+    g_log = log;
+    results.push_back(AnalyzeOne(log, opt));
+  }
+  g_log.clear();
+  if (!json.empty()) {
+    std::string text;
+    if (results.size() == 1) {
+      text = results[0] + "\n";
+    } else {
+      text = "[\n";
+      for (size_t i = 0; i < results.size(); ++i) text += results[i] + (i + 1 < results.size() ? ",\n" : "\n");
+      text += "]\n";
+    }
+    std::ofstream out(json);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write '" + json + "'");
+  }
+  return 0;
+}
+
+// The channel prefixes whose TRIAL_RECORD a log holds.
+std::vector<std::string> RecordPrefixes(const salamander::LogContents& c) {
+  std::vector<std::string> out;
+  const std::string suffix = salamander::kChannelTrialRecord;
+  for (const auto& [channel, count] : c.channel_counts)
+    if (channel.size() >= suffix.size() && channel.compare(channel.size() - suffix.size(), suffix.size(), suffix) == 0)
+      out.push_back(channel.substr(0, channel.size() - suffix.size()));
+  return out;
+}
+
+std::string AnalyzeOne(const std::string& log, const Options& opt) {
+  const std::string& prefix = opt.prefix;
+  const std::string& model = opt.model;
+  const bool model_given = opt.model_given;
+  {
+    // What the file is, before reading it as a log: a folder, or something that is not LCM.
+    std::error_code ec;
+    if (std::filesystem::is_directory(log, ec))
+      throw std::runtime_error("log '" + log + "' is a directory, not an LCM log");
+    const salamander::LogFraming f = salamander::CheckLogFraming(log);
+    if (f.verdict == salamander::LogVerdict::kCorrupt && f.complete_events == 0 && f.offset == 0)
+      throw std::runtime_error("log '" + log + "' is not an LCM log (" + f.what + ")");
+  }
   const salamander::LogContents c = salamander::ReadLog(log, prefix);
   if (c.framing.verdict == salamander::LogVerdict::kCutShort) {
     std::fprintf(stderr, "salamander-analyze: warning: %s\n", c.framing.message.c_str());
   }
-  if (!c.has_record) throw std::runtime_error("log '" + log + "' has no " + prefix + "TRIAL_RECORD");
+  if (!c.has_record) {
+    const auto prefixes = RecordPrefixes(c);
+    std::string hint;
+    for (const auto& p : prefixes) hint += (hint.empty() ? "" : ", ") + p;
+    throw std::runtime_error(
+        "log '" + log + "' is an LCM log without a " + prefix + "TRIAL_RECORD" +
+        (prefixes.empty() ? std::string("; it holds no trial record on any channel prefix (" +
+                                         std::to_string(c.channel_counts.size()) + " channels)")
+                          : "; it has the trial record of prefix " + hint + ": try --prefix " + prefixes[0]));
+  }
   if (c.samples.empty()) throw std::runtime_error("log '" + log + "' has no samples");
   const salamander::TrialConfig cfg =
       salamander::LoadTrialConfigString(c.record.config_text, log + " (trial record)");
@@ -133,12 +200,7 @@ int Run(int argc, char** argv) {
       std::printf("\n");
     }
   }
-  if (!json.empty()) {
-    std::ofstream out(json);
-    out << salamander::MetricsToJson(m, c.samples.back().time_s, status, 0.0) << "\n";
-    if (!out) throw std::runtime_error("cannot write '" + json + "'");
-  }
-  return 0;
+  return salamander::MetricsToJson(m, c.samples.back().time_s, status, 0.0);
 }
 
 }  // namespace
