@@ -31,4 +31,14 @@ grep -q "consumer_plugin.so" "$tmp/err1.log"
 # `prescribed` by name: the installed library searches only its own prefix.
 "$sim" --config standing --controller prescribed --print-config > "$tmp/print.txt"
 grep -q "# controller 'prescribed' from $tmp/prefix/lib/salamander/plugins/prescribed.so" "$tmp/print.txt"
+# The Python package installed with the library (share/salamander/python): its compiled module
+# finds the installed libsalamander (RPATH) and the library its plugins and configs.
+if [ -n "${SALAMANDER_TEST_PYTHON:-}" ]; then
+  PYTHONPATH="$tmp/prefix/share/salamander/python" $SALAMANDER_TEST_PYTHON -c "
+import salamander, salamander._core as core
+assert core.__file__.startswith('$tmp/prefix/'), core.__file__
+t = salamander.Trial('standing', duration_s=0.05)
+assert t.run()['status'] == 'ok'
+print('installed Python package: ok')"
+fi
 echo "consumer test passed"
