@@ -63,15 +63,22 @@ endif()
 
 install(DIRECTORY config/ DESTINATION ${SALAMANDER_CONFIG_INSTALL_DIR})
 
-# Package config.
+# Package config: one for the install (install-config/, installed), and one in the build tree
+# itself, so that a plugin or program can use a build before it is installed
+# (-Dsalamander_DIR=<build>): the build tree's targets, the source tree's SalamanderPlugin.cmake,
+# the build's plugin folder and the source config folder.
 configure_package_config_file(cmake/salamanderConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/salamanderConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/install-config/salamanderConfig.cmake
   INSTALL_DESTINATION ${SALAMANDER_CMAKE_INSTALL_DIR}
   PATH_VARS SALAMANDER_PLUGIN_INSTALL_DIR SALAMANDER_CONFIG_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/salamanderConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+export(EXPORT salamanderTargets NAMESPACE salamander:: FILE ${CMAKE_CURRENT_BINARY_DIR}/salamanderTargets.cmake)
+set(SALAMANDER_BUILD_TREE_SOURCE_CMAKE_DIR ${PROJECT_SOURCE_DIR}/cmake)
+set(SALAMANDER_BUILD_TREE_CONFIG_DIR ${PROJECT_SOURCE_DIR}/config)
+configure_file(cmake/salamanderBuildTreeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/salamanderConfig.cmake @ONLY)
 install(FILES
-  ${CMAKE_CURRENT_BINARY_DIR}/salamanderConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/install-config/salamanderConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/salamanderConfigVersion.cmake
   cmake/SalamanderPlugin.cmake
   cmake/salamander_plugin.map

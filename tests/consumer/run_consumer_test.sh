@@ -41,4 +41,15 @@ t = salamander.Trial('standing', duration_s=0.05)
 assert t.run()['status'] == 'ok'
 print('installed Python package: ok')"
 fi
+# The same project against the build tree, before any install (-Dsalamander_DIR=<build>): its
+# plugin runs in the build tree's own salamander-sim.
+cmake -S "$src/tests/consumer" -B "$tmp/build-tree" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -Dsalamander_DIR="$build" -DREADME_EXAMPLE_BODY="$tmp/readme_example_body.inc" > "$tmp/configure-tree.log" ||
+  { cat "$tmp/configure-tree.log"; exit 1; }
+cmake --build "$tmp/build-tree" > "$tmp/build-tree.log" || { cat "$tmp/build-tree.log"; exit 1; }
+"$tmp/build-tree/consumer"
+"$build/tools/salamander-sim" --config standing --controller "$tmp/build-tree/consumer_plugin.so" \
+  --set controller.consumer_plugin.level=0.05 --duration 0.2 --summary-json "$tmp/out-tree.json" 2> "$tmp/err2.log"
+grep -q "\"status\": \"ok\"" "$tmp/out-tree.json"
+echo "build-tree package: ok"
 echo "consumer test passed"
