@@ -357,4 +357,22 @@ TEST(ConfigLookup, PathOrName) {
   ::unsetenv("SALAMANDER_CONFIG_PATH");
 }
 
+// Issue 20: a model key given to a trial says that it is one, and how the model is changed.
+TEST(ConfigLookup, AModelKeyInATrialSaysWhatItIs) {
+  try {
+    salamander::LoadTrialConfigString("trial: {duration_s: 1}\n", "t.yaml", {"ground.foot_friction=0.5"});
+    ADD_FAILURE() << "a model key was accepted in a trial";
+  } catch (const salamander::ConfigError& e) {
+    EXPECT_CONTAINS(e.Report(), "--set 'ground.foot_friction=0.5'");
+    EXPECT_CONTAINS(e.Report(), "key 'ground' is a model key");
+    EXPECT_CONTAINS(e.Report(), "--model FILE");
+  }
+  try {
+    salamander::LoadTrialConfigString("water: {drag_along: 1}\n", "t.yaml");
+    ADD_FAILURE() << "a model key was accepted in a trial file";
+  } catch (const salamander::ConfigError& e) {
+    EXPECT_CONTAINS(e.Report(), "t.yaml:1: key 'water' is a model key");
+  }
+}
+
 }  // namespace

@@ -291,7 +291,9 @@ TEST(TrialFiles, MayNotOverrideModelValues) {
     } catch (const ConfigError& e) {
       EXPECT_EQ(e.file(), "model_override.yaml");
       EXPECT_EQ(e.line(), 2) << e.what();
-      EXPECT_CONTAINS(std::string(e.what()), "unknown key '" + key + "'");
+      // Issue 20: it says that the key is the model's, and how the model is changed.
+      EXPECT_CONTAINS(std::string(e.what()), "key '" + key + "' is a model key");
+      EXPECT_CONTAINS(std::string(e.what()), "--model FILE");
     }
   }
   // Model values do not sneak in below the trial sections either.
@@ -307,14 +309,15 @@ TEST(TrialFiles, MayNotOverrideModelValues) {
   WriteText(file, "trial:\n  duration_s: 0.1\nground: {foot_friction: 2}\n");
   RunResult r = Sim("--config " + Quote(file) + " --quiet");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, file + ":3: unknown key 'ground'");
+  EXPECT_CONTAINS(r.out, file + ":3: key 'ground' is a model key");
   WriteText(file, "trial:\n  duration_s: 0.1\nbody:\n  segments: []\n");
   r = Sim("--config " + Quote(file) + " --quiet");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, file + ":3: unknown key 'body'");
+  EXPECT_CONTAINS(r.out, file + ":3: key 'body' is a model key");
   r = Sim("--config standing --quiet --set ground.foot_friction=2");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "unknown key 'ground'");
+  EXPECT_CONTAINS(r.out, "--set 'ground.foot_friction=2': key 'ground' is a model key");
+  EXPECT_CONTAINS(r.out, "--model FILE");
 }
 
 TEST(TrialFiles, ShippedTrialsLoadAndSetOnlyTrialKeys) {

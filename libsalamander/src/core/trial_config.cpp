@@ -132,6 +132,14 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   TrialConfig c;
   c.root = root;
   c.file = file;
+  // A model key in a trial (from the file or --set) is refused saying what it is and how the
+  // model is changed instead (DESIGN 10b: a trial may not tune the model).
+  for (const std::string& k : root.Keys())
+    for (const char* model_key : {"body", "legs", "joint_stops", "muscles", "ground", "water"})
+      if (k == model_key)
+        root[k].Fail("key '" + k + "' is a model key (the model file, e.g. config/model/salamander.yaml), "
+                     "not a trial key: a trial may not change the model; give a changed copy of the model "
+                     "with --model FILE (salamander-analyze labels it by the hash of its values)");
   root.CheckKeys({"trial", "simulation", "telemetry", "controller"});
   if (!root.Has("trial")) root.Set("trial", "{}", file);
   ConfigNode trial = root["trial"];
