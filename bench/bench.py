@@ -73,6 +73,11 @@ SETTINGS += [
     ("implicit_euler, 4 sub-steps", {}, IMPLICIT, IMPLICIT_CONVERGED),
     ("implicit_euler fast, 1 sub-step", {}, IMPLICIT + ["simulation.substeps_ground=1"], IMPLICIT_CONVERGED),
 ]
+MULTIRATE = ["simulation.integrator=implicit_multirate"]
+SETTINGS += [
+    ("implicit_multirate, 4 sub-steps", {}, MULTIRATE, IMPLICIT_CONVERGED),
+    ("implicit_multirate, 8 sub-steps", {}, MULTIRATE + ["simulation.substeps_ground=8"], IMPLICIT_CONVERGED),
+]
 SETTINGS_CONFIGS = ["walking", "trotting"]
 MUJOCO_VERSION = "4.0.1"
 LIMBS = ("lf", "rf", "lh", "rh")

@@ -28,11 +28,12 @@ salamander::ModelParams Model() {
   return salamander::LoadModelFile(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
 }
 
-SimulationSettings Implicit(salamander::Environment env, uint64_t seed) {
+SimulationSettings Implicit(salamander::Environment env, uint64_t seed,
+                            const std::string& method = "implicit_euler") {
   SimulationSettings st;
   st.environment = env;
   st.seed = seed;
-  st.integrator.method = "implicit_euler";
+  st.integrator.method = method;
   return st;
 }
 
@@ -64,8 +65,10 @@ bool SameBits(const Sample& a, const Sample& b) {
 }
 
 TEST(ImplicitSimulation, DeterministicAndResumesBitIdentically) {
+  for (const std::string method : {"implicit_euler", "implicit_multirate"})
   for (auto env : {salamander::Environment::kGround, salamander::Environment::kWater}) {
-    Simulation a(Model(), Implicit(env, 3));
+    SCOPED_TRACE(method + (env == salamander::Environment::kGround ? " on ground" : " in water"));
+    Simulation a(Model(), Implicit(env, 3, method));
     std::vector<Sample> run;
     std::string snapshot;
     for (int k = 0; k < 300; ++k) {
@@ -74,13 +77,13 @@ TEST(ImplicitSimulation, DeterministicAndResumesBitIdentically) {
       a.Step();
       run.push_back(a.CurrentSample());
     }
-    Simulation again(Model(), Implicit(env, 3));
+    Simulation again(Model(), Implicit(env, 3, method));
     for (int k = 0; k < 300; ++k) {
       Drive(again);
       again.Step();
       ASSERT_TRUE(SameBits(run[k], again.CurrentSample())) << "rerun differs at tick " << k;
     }
-    Simulation resumed(Model(), Implicit(env, 3));
+    Simulation resumed(Model(), Implicit(env, 3, method));
     resumed.RestoreState(snapshot);
     EXPECT_EQ(resumed.tick(), 150);
     for (int k = 150; k < 300; ++k) {
@@ -91,8 +94,9 @@ TEST(ImplicitSimulation, DeterministicAndResumesBitIdentically) {
     const salamander::IntegratorStats st = a.integrator_stats();
     const int substeps = env == salamander::Environment::kGround ? 4 : 8;
     EXPECT_EQ(st.steps, 300 * substeps);
-    EXPECT_EQ(st.realizations, 300 * substeps);  // one Simbody realization per sub-step
-    EXPECT_NE(a.Describe().find("implicit_euler, " + std::to_string(substeps) + " sub-steps"), std::string::npos)
+    // implicit_euler: one Simbody realization per sub-step; the multi-rate tick: one per tick.
+    EXPECT_EQ(st.realizations, method == "implicit_euler" ? 300 * substeps : 300);
+    EXPECT_NE(a.Describe().find(method + ", " + std::to_string(substeps) + " sub-steps"), std::string::npos)
         << a.Describe();
   }
 }
@@ -100,7 +104,9 @@ TEST(ImplicitSimulation, DeterministicAndResumesBitIdentically) {
 TEST(ImplicitSimulation, StandingCarriesItsWeightOnFeetAndTail) {
   // Static check of the applied contact forces that the samples report: feet carry the body
   // less what the tail carries, so their sum is below m g and well above half of it.
-  Simulation sim(Model(), Implicit(salamander::Environment::kGround, 1));
+  for (const std::string method : {"implicit_euler", "implicit_multirate"}) {
+  SCOPED_TRACE(method);
+  Simulation sim(Model(), Implicit(salamander::Environment::kGround, 1, method));
   for (int k = 0; k < 500; ++k) {
     Drive(sim);
     sim.Step();
@@ -112,6 +118,7 @@ TEST(ImplicitSimulation, StandingCarriesItsWeightOnFeetAndTail) {
   std::printf("feet carry %.4f N of %.4f N\n", feet, weight);
   EXPECT_LT(feet, weight * 1.05);
   EXPECT_GT(feet, weight * 0.5);
+  }
 }
 
 TEST(ImplicitSimulation, BadSubStepsAndOtherIntegratorsKeysAreErrors) {

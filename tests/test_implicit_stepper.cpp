@@ -18,7 +18,7 @@
 #include "salamander/model.hpp"
 #include "salamander/simulation.hpp"
 #include "step/implicit_stepper.hpp"
-#include "step/tree_kinematics.hpp"
+#include "step/tree_dynamics.hpp"
 
 namespace {
 
@@ -40,6 +40,7 @@ struct BoxOnSpheres {
   SimbodyMatterSubsystem matter{system};
   GeneralForceSubsystem forces{system};
   MobilizedBody::Free box;
+  Force::Gravity gravity;
   std::vector<PointContact> spheres;
   State state;
   double mass = 0.1, radius = 2e-3;
@@ -48,7 +49,7 @@ struct BoxOnSpheres {
     const Vec3 half(0.02, 0.01, 0.005);
     Body::Rigid body(MassProperties(mass, Vec3(0), mass * UnitInertia::brick(half)));
     box = MobilizedBody::Free(matter.Ground(), Transform(), body, Transform());
-    Force::Gravity(forces, matter, UnitVec3(std::sin(slope_rad), 0, -std::cos(slope_rad)), kG);
+    gravity = Force::Gravity(forces, matter, UnitVec3(std::sin(slope_rad), 0, -std::cos(slope_rad)), kG);
     for (double sx : {-1.0, 1.0})
       for (double sy : {-1.0, 1.0})
         spheres.push_back({"corner", box.getMobilizedBodyIndex(),
@@ -64,8 +65,12 @@ struct BoxOnSpheres {
 };
 
 // Mean acceleration along x over [t0, t1] of a box sliding from v0 (1 ms ticks, 4 sub-steps).
-double SlideAcceleration(BoxOnSpheres& b, double v0, double t0, double t1, double* creep = nullptr) {
-  ImplicitStepper stepper(b.system, b.spheres, kGround, nullptr);
+// multirate: the multi-rate tick (own tree dynamics, gravity re-evaluated per sub-step).
+double SlideAcceleration(BoxOnSpheres& b, double v0, double t0, double t1, double* creep = nullptr,
+                         bool multirate = false) {
+  salamander::step::ImplicitSettings settings;
+  settings.multirate = multirate;
+  ImplicitStepper stepper(b.system, b.spheres, kGround, nullptr, settings, &b.gravity);
   b.box.setUToFitLinearVelocity(b.state, Vec3(v0, 0, 0));
   double x0 = 0, v_at_t0 = 0;
   State& s = b.state;
@@ -83,22 +88,38 @@ double SlideAcceleration(BoxOnSpheres& b, double v0, double t0, double t1, doubl
   return (v1 - v_at_t0) / (t1 - t0);
 }
 
-TEST(ImplicitStepper, SlidingBoxDeceleratesAtMuG) {
+// Every stepper test runs both schemes: implicit_euler (a Simbody realization per sub-step)
+// and the multi-rate tick (own tree dynamics per sub-step, one realization per Advance).
+class ImplicitStepperTest : public ::testing::TestWithParam<bool> {
+ protected:
+  bool multirate() const { return GetParam(); }
+  salamander::step::ImplicitSettings Settings() const {
+    salamander::step::ImplicitSettings st;
+    st.multirate = GetParam();
+    return st;
+  }
+};
+INSTANTIATE_TEST_SUITE_P(Schemes, ImplicitStepperTest, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return std::string(i.param ? "implicit_multirate" : "implicit_euler");
+                         });
+
+TEST_P(ImplicitStepperTest, SlidingBoxDeceleratesAtMuG) {
   const double mu = 0.1;
   BoxOnSpheres b(mu, 0);
-  const double a = SlideAcceleration(b, 0.2, 0.02, 0.15);
+  const double a = SlideAcceleration(b, 0.2, 0.02, 0.15, nullptr, multirate());
   std::printf("sliding box: a = %.5f m/s^2, -mu g = %.5f m/s^2\n", a, -mu * kG);
   EXPECT_NEAR(a, -mu * kG, 0.01 * mu * kG);
 }
 
-TEST(ImplicitStepper, SlopeHoldsAtMuHalfAndSlidesAtMuPointThree) {
+TEST_P(ImplicitStepperTest, SlopeHoldsAtMuHalfAndSlidesAtMuPointThree) {
   const double theta = 20 * M_PI / 180;
   {
     // mu = 0.5 > tan 20 deg: the box holds, creeping no faster than the regularised friction's
     // bound v_t F_t / (mu F_n) = v_t tan(theta) / mu.
     BoxOnSpheres b(0.5, theta);
     double creep = 0;
-    SlideAcceleration(b, 0.0, 0.2, 0.5, &creep);
+    SlideAcceleration(b, 0.0, 0.2, 0.5, &creep, multirate());
     const double bound = kGround.transition_velocity * std::tan(theta) / 0.5;
     std::printf("slope, mu 0.5: creep %.5f m/s, bound %.5f m/s\n", creep, bound);
     EXPECT_GT(creep, 0.0);
@@ -107,7 +128,7 @@ TEST(ImplicitStepper, SlopeHoldsAtMuHalfAndSlidesAtMuPointThree) {
   {
     BoxOnSpheres b(0.3, theta);
     const double expected = kG * (std::sin(theta) - 0.3 * std::cos(theta));
-    const double a = SlideAcceleration(b, 0.0, 0.1, 0.3);
+    const double a = SlideAcceleration(b, 0.0, 0.1, 0.3, nullptr, multirate());
     std::printf("slope, mu 0.3: a = %.5f m/s^2, g (sin - mu cos) = %.5f m/s^2\n", a, expected);
     EXPECT_NEAR(a, expected, 0.01 * expected);
   }
@@ -120,24 +141,26 @@ struct Ball {
   GeneralForceSubsystem forces{system};
   double m = 0.01, r = 2e-3;
   MobilizedBody::Free ball;
+  Force::Gravity gravity;
   State s;
   Ball() {
     Body::Rigid body(MassProperties(m, Vec3(0), m * UnitInertia::sphere(r)));
     ball = MobilizedBody::Free(matter.Ground(), Transform(), body, Transform());
-    Force::Gravity(forces, matter, -ZAxis, kG);
+    gravity = Force::Gravity(forces, matter, -ZAxis, kG);
     s = system.realizeTopology();
     system.realizeModel(s);
   }
 };
 
-TEST(ImplicitStepper, DroppedSphereSettlesAtStaticHuntCrossleyPenetration) {
+TEST_P(ImplicitStepperTest, DroppedSphereSettlesAtStaticHuntCrossleyPenetration) {
   Ball b;
   MultibodySystem& system = b.system;
   State& s = b.s;
   MobilizedBody::Free& ball = b.ball;
   const double m = b.m, r = b.r;
   ball.setQToFitTranslation(s, Vec3(0, 0, r + 1e-3));
-  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), ContactShape::Sphere(Vec3(0), r), 1.0}}, kGround, nullptr);
+  ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), ContactShape::Sphere(Vec3(0), r), 1.0}}, kGround, nullptr,
+                          Settings(), &b.gravity);
   for (int k = 0; k < 1000; ++k) stepper.Advance(s, 1e-3, 4);
   const double depth = r - ball.getBodyOriginLocation(s)[2];
   const double expected = std::pow(m * kG / kGround.stiffness, 2.0 / 3.0);
@@ -180,10 +203,12 @@ struct Oscillator {
 };
 
 // Decay rate (1/s) and the angle after `ticks` ticks of the linear oscillator under the stepper.
-void RunOscillator(double k, double d, int substeps, int ticks, double* q_end, double* decay) {
+void RunOscillator(double k, double d, int substeps, int ticks, double* q_end, double* decay, bool multirate) {
   Oscillator o;
   SpringDamper sd(k, d);
-  ImplicitStepper stepper(o.system, {}, kGround, &sd);
+  salamander::step::ImplicitSettings settings;
+  settings.multirate = multirate;
+  ImplicitStepper stepper(o.system, {}, kGround, &sd, settings);
   o.rod.setOneQ(o.state, 0, 0.1);
   o.system.realize(o.state, Stage::Velocity);
   // Energy-like amplitude sqrt(k q^2 + I u^2) at the start and end.
@@ -197,7 +222,7 @@ void RunOscillator(double k, double d, int substeps, int ticks, double* q_end, d
   *decay = -std::log(amplitude(o.state) / a0) / (ticks * 1e-3);
 }
 
-TEST(ImplicitStepper, DampedJointOscillatorDecaysAsTheDiscreteSchemeSays) {
+TEST_P(ImplicitStepperTest, DampedJointOscillatorDecaysAsTheDiscreteSchemeSays) {
   Oscillator probe;
   const double I = probe.inertia;
   // Named oscillator: a 1 g, 20 mm rod on a pin (I = m L^2/3) with omega = 200 rad/s and
@@ -213,7 +238,7 @@ TEST(ImplicitStepper, DampedJointOscillatorDecaysAsTheDiscreteSchemeSays) {
   const double discrete = -std::log(std::abs(lam)) / h;
   const double continuous = zeta * omega;
   double q_end = 0, measured = 0;
-  RunOscillator(k, d, substeps, 200, &q_end, &measured);
+  RunOscillator(k, d, substeps, 200, &q_end, &measured, multirate());
   std::printf("oscillator (omega %.0f rad/s, zeta %.2f, h %.2e s): decay measured %.3f 1/s, "
               "discrete closed form %.3f 1/s, continuous %.3f 1/s (numerical damping %.3f 1/s, "
               "h omega^2/2 = %.3f 1/s)\n",
@@ -221,7 +246,7 @@ TEST(ImplicitStepper, DampedJointOscillatorDecaysAsTheDiscreteSchemeSays) {
   EXPECT_NEAR(measured, discrete, 0.05 * discrete);
 }
 
-TEST(ImplicitStepper, ErrorFallsWithTheSubStepAtFirstOrder) {
+TEST_P(ImplicitStepperTest, ErrorFallsWithTheSubStepAtFirstOrder) {
   Oscillator probe;
   const double I = probe.inertia, omega = 200, k = I * omega * omega, d = 2 * 0.05 * omega * I;
   // Reference: the closed-form continuous solution at t = 0.1 s.
@@ -230,7 +255,7 @@ TEST(ImplicitStepper, ErrorFallsWithTheSubStepAtFirstOrder) {
   std::vector<double> err;
   for (int sub : {8, 16, 32, 64}) {
     double q = 0, decay = 0;
-    RunOscillator(k, d, sub, 100, &q, &decay);
+    RunOscillator(k, d, sub, 100, &q, &decay, multirate());
     err.push_back(std::abs(q - exact));
     std::printf("sub-steps %2d: q(0.1 s) = %.6e, exact %.6e, error %.3e\n", sub, q, exact, err.back());
   }
@@ -241,7 +266,7 @@ TEST(ImplicitStepper, ErrorFallsWithTheSubStepAtFirstOrder) {
   }
 }
 
-TEST(ImplicitStepper, RootQuaternionStaysNormalised) {
+TEST_P(ImplicitStepperTest, RootQuaternionStaysNormalised) {
   MultibodySystem system;
   SimbodyMatterSubsystem matter(system);
   GeneralForceSubsystem forces(system);
@@ -251,7 +276,7 @@ TEST(ImplicitStepper, RootQuaternionStaysNormalised) {
   system.realizeModel(s);
   b.setQToFitTranslation(s, Vec3(0, 0, 1));
   b.setUToFitAngularVelocity(s, Vec3(3, 7, 11));  // a tumbling, asymmetric body
-  ImplicitStepper stepper(system, {}, kGround, nullptr);
+  ImplicitStepper stepper(system, {}, kGround, nullptr, Settings());
   double worst = 0;
   for (int k = 0; k < 2000; ++k) {
     stepper.Advance(s, 1e-3, 4);
@@ -264,7 +289,7 @@ TEST(ImplicitStepper, RootQuaternionStaysNormalised) {
   EXPECT_LE(worst, 1e-12);
 }
 
-TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
+TEST_P(ImplicitStepperTest, UnsolvableStepRetriesThenStopsWithADiagnosis) {
   Ball b;
   MultibodySystem& system = b.system;
   State& s = b.s;
@@ -275,10 +300,10 @@ TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
   ball.setQToFitTranslation(s, Vec3(0, 0, r - 1e-3));
   ball.setUToFitLinearVelocity(s, Vec3(0.3, 0, -1));
   const ContactLaw absurd{1e30, 3.0, 0.01};
-  salamander::step::ImplicitSettings settings;
+  salamander::step::ImplicitSettings settings = Settings();
   settings.max_newton_iterations = 2;
   ImplicitStepper stepper(system, {{"ball", ball.getMobilizedBodyIndex(), ContactShape::Sphere(Vec3(0), r), 1.0}}, absurd, nullptr,
-                          settings);
+                          settings, &b.gravity);
   try {
     for (int k = 0; k < 10; ++k) stepper.Advance(s, 1e-3, 1);
     FAIL() << "expected a DivergenceError";
@@ -293,29 +318,55 @@ TEST(ImplicitStepper, UnsolvableStepRetriesThenStopsWithADiagnosis) {
   EXPECT_EQ(stepper.stats().retries, settings.max_halvings);
 }
 
-TEST(TreeKinematics, MassMatrixAndStationJacobiansEqualSimbodys) {
-  // The salamander's own tree (Free root, Pins, Universals) in a random posture.
+}  // namespace
+
+namespace {
+
+// The multi-rate tick's own tree dynamics (step/tree_dynamics) against Simbody on the
+// salamander's tree in a random posture and velocity: poses, velocities, M, station
+// Jacobians, C - G (Simbody's residual with gravity the only force) and N u.
+TEST(TreeDynamics, EveryOutputEqualsSimbodys) {
   const salamander::ModelParams model =
       salamander::LoadModelFile(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
   MultibodySystem system;
   SimbodyMatterSubsystem matter(system);
   GeneralForceSubsystem forces(system);
+  Force::Gravity gravity(forces, matter, -ZAxis, kG);
   salamander::body::BodyTree body(model, matter);
   State s = system.realizeTopology();
   system.realizeModel(s);
   body.BindIndices(s);
   body.Place(system, s, 7, true, true);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> angle(-0.6, 0.6);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-0.6, 0.6), rate(-3, 3);
   for (int i = 0; i < s.getNQ(); ++i) s.updQ()[i] += angle(rng);
   matter.normalizeQuaternions(s);
-  system.realize(s, Stage::Position);
-  ASSERT_TRUE(salamander::step::TreeKinematics::Supports(matter));
-  salamander::step::TreeKinematics kin(matter, s);
-  kin.Update(s);
-  const int n = s.getNU();
+  for (int i = 0; i < s.getNU(); ++i) s.updU()[i] = rate(rng);
+  system.realize(s, Stage::Dynamics);
+  ASSERT_TRUE(salamander::step::TreeDynamics::Supports(matter));
+  salamander::step::TreeDynamics dyn(matter, s);
+  const int n = s.getNU(), nq = s.getNQ();
+  std::vector<double> q(nq), u(n);
+  for (int i = 0; i < nq; ++i) q[i] = s.getQ()[i];
+  for (int i = 0; i < n; ++i) u[i] = s.getU()[i];
+  dyn.SetQ(q.data());
+  dyn.SetU(u.data());
+
+  double perr = 0, rerr = 0, verr = 0;
+  for (MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+    const MobilizedBody& mb = matter.getMobilizedBody(b);
+    perr = std::max(perr, (dyn.BodyTransform(b).p() - mb.getBodyTransform(s).p()).norm());
+    rerr = std::max(rerr, (dyn.BodyTransform(b).R().asMat33() - mb.getBodyTransform(s).R().asMat33()).norm());
+    const SpatialVec V = dyn.BodyVelocity(b), Vs = mb.getBodyVelocity(s);
+    verr = std::max(verr, std::max((V[0] - Vs[0]).norm(), (V[1] - Vs[1]).norm()));
+  }
+  std::printf("poses: max position error %.3e m, rotation %.3e; velocities %.3e\n", perr, rerr, verr);
+  EXPECT_LE(perr, 1e-14);
+  EXPECT_LE(rerr, 1e-13);
+  EXPECT_LE(verr, 1e-12);
+
   std::vector<double> M(static_cast<size_t>(n) * n);
-  kin.MassMatrix(M.data());
+  dyn.MassMatrix(M.data());
   Matrix Ms;
   matter.calcM(s, Ms);
   double scale = 0, err = 0;
@@ -326,20 +377,48 @@ TEST(TreeKinematics, MassMatrixAndStationJacobiansEqualSimbodys) {
     }
   std::printf("mass matrix: max |M - calcM| = %.3e (max |M| %.3e)\n", err, scale);
   EXPECT_LE(err, 1e-12 * scale);
+
   double jerr = 0;
   for (const auto& c : body.contacts) {
-    const MobilizedBody& mb = matter.getMobilizedBody(c.body);
-    const Vec3 p = mb.findStationLocationInGround(s, c.shape.centre);
+    const Vec3 p = matter.getMobilizedBody(c.body).findStationLocationInGround(s, c.shape.centre);
     std::vector<std::pair<int, Vec3>> cols;
-    kin.StationJacobian(c.body, p, &cols);
+    dyn.StationJacobian(c.body, p, &cols);
     RowVector_<Vec3> JS;
     matter.calcStationJacobian(s, c.body, c.shape.centre, JS);
     std::vector<Vec3> dense(n, Vec3(0));
     for (const auto& [j, v] : cols) dense[j] = v;
     for (int j = 0; j < n; ++j) jerr = std::max(jerr, (dense[j] - JS[j]).norm());
   }
-  std::printf("station Jacobians (%zu contacts): max error %.3e m/s per unit u\n", body.contacts.size(), jerr);
+  std::printf("station Jacobians: max error %.3e\n", jerr);
   EXPECT_LE(jerr, 1e-13);
+
+  // Simbody's residual with u' = 0: C(q, u) - f_applied, gravity the only applied force.
+  Vector residual;
+  matter.calcResidualForceIgnoringConstraints(s, system.getMobilityForces(s, Stage::Dynamics),
+                                              system.getRigidBodyForces(s, Stage::Dynamics), Vector(), residual);
+  std::vector<double> tau(n);
+  dyn.BiasForces(Vec3(0, 0, -kG), tau.data());
+  double terr = 0, tscale = 0;
+  for (int i = 0; i < n; ++i) {
+    tscale = std::max(tscale, std::abs(residual[i]));
+    terr = std::max(terr, std::abs(tau[i] - residual[i]));
+  }
+  std::printf("bias and gravity forces: max |tau - residual| = %.3e (max |residual| %.3e)\n", terr, tscale);
+  EXPECT_LE(terr, 1e-11 * tscale);
+  // Without gravity the pass gives the velocity terms alone: zero at u = 0.
+  std::vector<double> zero(n, 0.0);
+  dyn.SetU(zero.data());
+  dyn.BiasForces(Vec3(0), tau.data());
+  for (int i = 0; i < n; ++i) EXPECT_EQ(tau[i], 0.0) << "mobility " << i;
+
+  std::vector<double> qdot(nq);
+  dyn.MultiplyByN(u.data(), qdot.data());
+  Vector qdot_s;
+  matter.multiplyByN(s, false, s.getU(), qdot_s);
+  double nerr = 0;
+  for (int i = 0; i < nq; ++i) nerr = std::max(nerr, std::abs(qdot[i] - qdot_s[i]));
+  std::printf("N u: max error %.3e\n", nerr);
+  EXPECT_LE(nerr, 1e-14);
 }
 
 }  // namespace

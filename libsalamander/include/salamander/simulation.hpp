@@ -25,14 +25,18 @@ const char* EnvironmentName(Environment e);
 struct IntegratorSettings {
   /// One of IntegratorMethods(): semi_explicit_euler2 (adaptive, default), semi_explicit_euler
   /// (first order, needs fixed_step_s), rk_merson, rk3, cpodes, verlet (Simbody's), or
-  /// implicit_euler (the velocity-implicit contact stepper: fixed sub-steps, see substeps_*).
+  /// implicit_euler (the velocity-implicit contact stepper: fixed sub-steps, see substeps_*,
+  /// one Simbody realization per sub-step) or implicit_multirate (the same sub-steps on the
+  /// library's own tree dynamics: one Simbody realization per control step, water and external
+  /// forces held over it; DESIGN 13.7).
   std::string method = "semi_explicit_euler2";
   double accuracy = 1e-2;       ///< relative accuracy of error-controlled methods
   double max_step_s = 0;        ///< 0: at most one control step
   double fixed_step_s = 0;      ///< > 0: no error control, every step this long (a divisor of the control step)
   double min_step_s = 1e-9;     ///< a step below this is a stall (diagnosis)
   int max_steps_per_tick = 10000;  ///< more is a stall (diagnosis)
-  /// implicit_euler: sub-steps per control step on ground and in water (whole numbers >= 1).
+  /// implicit_euler, implicit_multirate: sub-steps per control step on ground and in water
+  /// (whole numbers >= 1).
   int substeps_ground = 4;
   int substeps_water = 8;
 };
@@ -41,6 +45,9 @@ struct IntegratorSettings {
 const std::vector<std::string>& IntegratorMethods();
 /// IntegratorMethods() comma-separated, for error messages.
 std::string IntegratorMethodList();
+/// True for the library's own fixed-step contact steppers (implicit_euler, implicit_multirate),
+/// false for Simbody's integrators.
+bool IsImplicitMethod(const std::string& method);
 
 struct SimulationSettings {
   Environment environment = Environment::kGround;

@@ -39,8 +39,13 @@ const char* EnvironmentName(Environment e) { return e == Environment::kGround ? 
 
 const std::vector<std::string>& IntegratorMethods() {
   static const std::vector<std::string> kMethods = {"semi_explicit_euler2", "semi_explicit_euler",
-                                                    "rk_merson", "rk3", "cpodes", "verlet", "implicit_euler"};
+                                                    "rk_merson", "rk3", "cpodes", "verlet", "implicit_euler",
+                                                    "implicit_multirate"};
   return kMethods;
+}
+
+bool IsImplicitMethod(const std::string& method) {
+  return method == "implicit_euler" || method == "implicit_multirate";
 }
 
 std::string IntegratorMethodList() {
@@ -62,8 +67,8 @@ const std::vector<NumericKey>& TrialNumericKeys() {
       {"simulation.fixed_step_s", "s", {0, 0.1}},
       {"simulation.min_step_s", "s", {0, 1e-3}},
       {"simulation.max_steps_per_tick", "", {1, 1e9, false, true}},
-      {"simulation.substeps_ground", "", {1, 1000, false, true}},  // implicit_euler only
-      {"simulation.substeps_water", "", {1, 1000, false, true}},   // implicit_euler only
+      {"simulation.substeps_ground", "", {1, 1000, false, true}},  // implicit_* only
+      {"simulation.substeps_water", "", {1, 1000, false, true}},   // implicit_* only
       {"telemetry.period_s", "s", {0, 1e3, true}},
   };
   return kKeys;
@@ -181,7 +186,7 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   }
   // Each integrator has its own keys; another's are errors, and only the chosen one's defaults
   // are written into the resolved config (so --print-config reads back in).
-  const bool implicit = c.sim.integrator.method == "implicit_euler";
+  const bool implicit = IsImplicitMethod(c.sim.integrator.method);
   static const std::vector<std::string> kSimbodyKeys = {"accuracy", "max_step_s", "fixed_step_s", "min_step_s",
                                                         "max_steps_per_tick"};
   static const std::vector<std::string> kImplicitKeys = {"substeps_ground", "substeps_water"};

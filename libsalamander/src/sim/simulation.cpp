@@ -16,10 +16,6 @@ namespace salamander {
 
 using namespace SimTK;
 
-namespace {
-constexpr const char* kImplicitEuler = "implicit_euler";
-}  // namespace
-
 void Simulation::Impl::Build() {
   for (size_t i = 0; i < muscle_names.size(); ++i) muscle_index[muscle_names[i]] = i;
   for (size_t i = 0; i < joint_names.size(); ++i) joint_index[joint_names[i]] = i;
@@ -30,12 +26,12 @@ void Simulation::Impl::Build() {
 
   // The force terms of this environment, in summation order. Under the implicit stepper the
   // stiff ones (joint torques, ground contact) are the stepper's, not the force element's.
-  const bool implicit_step = settings.integrator.method == kImplicitEuler;
+  const bool implicit_step = IsImplicitMethod(settings.integrator.method);
   slots.subsystem = forces.getMySubsystemIndex();
   const bool elastic = model.friction_model == "elastic";
   if (implicit_step && elastic)
     throw std::invalid_argument("model friction_model 'elastic' needs one of Simbody's integrators; "
-                                "integrator 'implicit_euler' uses the regularised friction");
+                                "integrator '" + settings.integrator.method + "' uses the regularised friction");
   joint_torques = std::make_unique<forces::JointTorques>(*body, model, slots);
   external = std::make_unique<forces::ExternalForces>(*body);
   std::vector<const forces::ForceTerm*> terms;
@@ -54,10 +50,12 @@ void Simulation::Impl::Build() {
     std::vector<step::PointContact> points;
     if (on_ground())
       for (const body::ContactPoint& c : body->contacts) points.push_back({c.name, c.body, c.shape, c.mu});
+    step::ImplicitSettings is;
+    is.multirate = settings.integrator.method == "implicit_multirate";
     implicit = std::make_unique<step::ImplicitStepper>(
         system, points,
         step::ContactLaw{model.contact_stiffness, model.contact_dissipation, model.transition_velocity},
-        joint_torques.get());
+        joint_torques.get(), is, &gravity);
   }
   state = system.realizeTopology();
   total_mass = matter.calcSystemMass(system.getDefaultState());
@@ -83,7 +81,7 @@ Simulation::Simulation(const ModelParams& model, const SimulationSettings& setti
     : impl_(std::make_unique<Impl>(model, settings)) {
   if (!(settings.control_step_s > 0 && settings.control_step_s <= 0.1))
     throw std::invalid_argument("control step must be in (0, 0.1] s");
-  if (settings.integrator.method == kImplicitEuler) {
+  if (IsImplicitMethod(settings.integrator.method)) {
     for (const auto& [key, n] : {std::pair<const char*, int>{"substeps_ground", settings.integrator.substeps_ground},
                                  {"substeps_water", settings.integrator.substeps_water}})
       if (n < 1 || n > 1000)
@@ -253,9 +251,11 @@ std::string Simulation::Describe() const {
   const IntegratorSettings& is = m.settings.integrator;
   std::ostringstream o;
   if (m.implicit) {
-    o << "integrator: implicit_euler, " << m.Substeps() << " sub-steps of "
+    o << "integrator: " << is.method << ", " << m.Substeps() << " sub-steps of "
       << m.settings.control_step_s / m.Substeps() << " s per control step " << m.settings.control_step_s
-      << " s (contact, friction and joint forces implicit)\n";
+      << " s (contact, friction and joint forces implicit"
+      << (m.implicit->settings().multirate ? "; one Simbody realization per control step, water and external forces held over it)\n"
+                                           : ")\n");
   } else {
     o << "integrator: " << is.method << ", accuracy " << is.accuracy
       << (is.fixed_step_s > 0 ? ", fixed step " : ", max step ")

@@ -2,6 +2,7 @@
 
 
 #include <memory>
+#include <stdexcept>
 #include <utility>
 
 #include <algorithm>
@@ -61,7 +62,8 @@ void ContactLawForce(const ContactLaw& law, double mu, double depth0, double h, 
 }  // namespace
 
 ImplicitStepper::ImplicitStepper(const MultibodySystem& system, std::vector<PointContact> contacts,
-                                 ContactLaw law, const JointForceModel* joints, ImplicitSettings settings)
+                                 ContactLaw law, const JointForceModel* joints, ImplicitSettings settings,
+                                 const Force::Gravity* gravity)
     : system_(system),
       matter_(system.getMatterSubsystem()),
       contacts_(std::move(contacts)),
@@ -69,7 +71,10 @@ ImplicitStepper::ImplicitStepper(const MultibodySystem& system, std::vector<Poin
       joints_(joints),
       settings_(settings),
       force_(contacts_.size(), Vec3(0)),
-      own_kinematics_(TreeKinematics::Supports(matter_)) {
+      own_kinematics_(TreeDynamics::Supports(matter_)),
+      gravity_(gravity) {
+  if (settings_.multirate && !own_kinematics_)
+    throw std::invalid_argument("the multi-rate implicit tick needs a tree of Pin, Universal and Free mobilizers");
   for (const PointContact& c : contacts_) {
     const auto it = std::find(slot_body_.begin(), slot_body_.end(), c.body);
     slot_of_contact_.push_back(static_cast<int>(it - slot_body_.begin()));
@@ -80,6 +85,10 @@ ImplicitStepper::ImplicitStepper(const MultibodySystem& system, std::vector<Poin
 }
 
 void ImplicitStepper::Advance(State& s, double dt, int substeps) {
+  if (settings_.multirate) {
+    AdvanceMultirate(s, dt, substeps);
+    return;
+  }
   const double h = dt / substeps;
   const double t_end = s.getTime() + dt;
   for (int k = 0; k < substeps; ++k) {
@@ -168,15 +177,15 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
   system_.realize(s, Stage::Dynamics);
   ++stats_.realizations;
   const int n = s.getNU();
-  if (!kin_ && own_kinematics_) kin_ = std::make_unique<TreeKinematics>(matter_, s);
+  if (!dyn_ && own_kinematics_) dyn_ = std::make_unique<TreeDynamics>(matter_, s);
   // Explicit generalized forces minus the bias forces: -(C - f_applied).
   matter_.calcResidualForceIgnoringConstraints(s, system_.getMobilityForces(s, Stage::Dynamics),
                                                system_.getRigidBodyForces(s, Stage::Dynamics), Vector(),
                                                residual_);
   M_.resize(static_cast<size_t>(n) * n);
-  if (kin_) {
-    kin_->Update(s);
-    kin_->MassMatrix(M_.data());
+  if (dyn_) {
+    dyn_->SetQ(&s.getQ()[0]);
+    dyn_->MassMatrix(M_.data());
   } else {
     Matrix Ms;
     matter_.calcM(s, Ms);
@@ -199,6 +208,31 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     slot_X_[k] = b.getBodyTransform(s);
     slot_V_[k] = b.getBodyVelocity(s);
   }
+  CollectContacts(s, h);
+  const Vector q0 = s.getQ();
+  const int nq = q0.size();
+  if (!Newton(s, h, &q0[0], nq, false, why)) return false;
+  const auto active = [this] { return std::make_pair(active_.begin(), active_.begin() + static_cast<std::ptrdiff_t>(n_active_)); };
+  std::vector<double>& u = u_;
+  Vector& uv = uv_;
+  Vector& qdot = qdot_;
+  // Accept: the forces that acted (evaluated at the accepted u), then q1 = q0 + h N(q0) u1.
+  for (auto [it, end] = active(); it != end; ++it) force_[it->index] = Vec3(it->F[0], it->F[1], it->F[2]);
+  for (int i = 0; i < n; ++i) uv[i] = u[i];
+  matter_.multiplyByN(s, false, uv, qdot);
+  Vector q1 = q0;
+  for (int i = 0; i < q1.size(); ++i) q1[i] += h * qdot[i];
+  s.updTime() += h;
+  system_.realize(s, Stage::Time);
+  if (dyn_) dyn_->NormalizeQuaternions(&q1[0]);
+  s.updQ() = q1;
+  s.updU() = uv;
+  if (!dyn_) matter_.normalizeQuaternions(s);
+  ++stats_.substeps;
+  return true;
+}
+
+void ImplicitStepper::CollectContacts(const State& s, double h) {
   n_active_ = 0;
   for (size_t c = 0; c < contacts_.size(); ++c) {
     force_[c] = Vec3(0);
@@ -217,20 +251,24 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     ac.index = c;
     ac.depth0 = depth0;
     ac.columns.clear();
-    if (kin_) {
-      kin_->StationJacobian(sc.body, point, &ac.columns);
+    if (dyn_) {
+      dyn_->StationJacobian(sc.body, point, &ac.columns);
     } else {
       const MobilizedBody& b = matter_.getMobilizedBody(sc.body);
       RowVector_<Vec3> JS;
       matter_.calcStationJacobian(s, sc.body, b.findStationAtGroundPoint(s, point), JS);
-      for (int j = 0; j < n; ++j)
+      for (int j = 0; j < JS.size(); ++j)
         if (JS[j] != Vec3(0)) ac.columns.emplace_back(j, JS[j]);
     }
   }
+}
+
+bool ImplicitStepper::Newton(const State& s, double h, const double* q0, int nq, bool own_n, std::string* why) {
   const auto active = [this] { return std::make_pair(active_.begin(), active_.begin() + static_cast<std::ptrdiff_t>(n_active_)); };
 
-  const Vector q0 = s.getQ();
-  const int nq = q0.size();
+  const int n = static_cast<int>(u0_.size());
+  const size_t un = static_cast<size_t>(n);
+  const std::vector<double>&a = a_, &u0 = u0_, &scale = scale_;
   uv_.resize(n);
   qdot_.resize(nq);
   qt_.resize(static_cast<size_t>(nq));
@@ -239,6 +277,7 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
   Vector &uv = uv_, &qdot = qdot_;
   std::vector<double>&qt = qt_, &fj = fj_, &Kj = Kj_, &Dj = Dj_, &q0v = q0v_, &A = A_, &R = R_, &du = du_;
   for (int i = 0; i < nq; ++i) q0v[i] = q0[i];
+  qd_.resize(static_cast<size_t>(nq));
   // Residual at u, its merit and (if jac) the Newton matrix A = dR/du.
   auto evaluate = [&](const std::vector<double>& u, bool jac) {
     for (int i = 0; i < n; ++i) {
@@ -248,9 +287,14 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     }
     if (jac) A = M_;
     if (joints_) {
-      for (int i = 0; i < n; ++i) uv[i] = u[i];
-      matter_.multiplyByN(s, false, uv, qdot);
-      const double* qd = &qdot[0];
+      const double* qd = qd_.data();
+      if (own_n) {
+        dyn_->MultiplyByN(u.data(), qd_.data());
+      } else {
+        for (int i = 0; i < n; ++i) uv[i] = u[i];
+        matter_.multiplyByN(s, false, uv, qdot);
+        qd = &qdot[0];
+      }
       for (int i = 0; i < nq; ++i) qt[i] = q0v[i] + h * qd[i];
       std::fill(fj.begin(), fj.end(), 0.0);
       std::fill(Kj.begin(), Kj.end(), 0.0);
@@ -347,18 +391,97 @@ bool ImplicitStepper::SubStep(State& s, double h, std::string* why) {
     *why = buf;
     return false;
   }
-  // Accept: the forces that acted (evaluated at the accepted u), then q1 = q0 + h N(q0) u1.
-  for (auto [it, end] = active(); it != end; ++it) force_[it->index] = Vec3(it->F[0], it->F[1], it->F[2]);
-  for (int i = 0; i < n; ++i) uv[i] = u[i];
-  matter_.multiplyByN(s, false, uv, qdot);
-  Vector q1 = q0;
-  for (int i = 0; i < q1.size(); ++i) q1[i] += h * qdot[i];
-  s.updTime() += h;
-  system_.realize(s, Stage::Time);
-  if (kin_) kin_->NormalizeQuaternions(&q1[0]);
-  s.updQ() = q1;
-  s.updU() = uv;
-  if (!kin_) matter_.normalizeQuaternions(s);
+  return true;
+}
+
+
+void ImplicitStepper::AdvanceMultirate(State& s, double dt, int substeps) {
+  // One realization: the applied forces other than the stepper's own (water, external) at the
+  // tick's start, as generalized forces f_other = f_applied - G(q0), held over the tick.
+  system_.realize(s, Stage::Dynamics);
+  ++stats_.realizations;
+  if (!dyn_) dyn_ = std::make_unique<TreeDynamics>(matter_, s);
+  const int n = s.getNU(), nq = s.getNQ();
+  matter_.calcResidualForceIgnoringConstraints(s, system_.getMobilityForces(s, Stage::Dynamics),
+                                               system_.getRigidBodyForces(s, Stage::Dynamics), Vector(),
+                                               residual_);
+  qm_.resize(static_cast<size_t>(nq));
+  um_.resize(static_cast<size_t>(n));
+  fother_.resize(static_cast<size_t>(n));
+  tau_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < nq; ++i) qm_[i] = s.getQ()[i];
+  for (int i = 0; i < n; ++i) um_[i] = s.getU()[i];
+  const Vec3 g = gravity_ ? gravity_->getGravityVector(s) : Vec3(0);
+  dyn_->SetQ(qm_.data());
+  dyn_->SetU(um_.data());
+  dyn_->BiasForces(g, tau_.data());
+  // residual = C - f_applied and tau = C - G, so f_applied - G = tau - residual.
+  for (int i = 0; i < n; ++i) fother_[i] = tau_[i] - residual_[i];
+
+  const double t0 = s.getTime(), h = dt / substeps;
+  double t = t0;
+  for (int k = 0; k < substeps; ++k) {
+    const double hk = k + 1 == substeps ? t0 + dt - t : h;
+    std::string why;
+    qstart_ = qm_;
+    ustart_ = um_;
+    if (SubStepOwn(s, hk, &why)) {
+      t += hk;
+      continue;
+    }
+    bool done = false;
+    for (int level = 1; level <= settings_.max_halvings && !done; ++level) {
+      ++stats_.retries;
+      qm_ = qstart_;
+      um_ = ustart_;
+      const int pieces = 1 << level;
+      done = true;
+      for (int p = 0; p < pieces && done; ++p) done = SubStepOwn(s, hk / pieces, &why);
+    }
+    if (!done) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "t=%.6f s: implicit step failed to converge (sub-step %.3g s, halved %d times): ",
+                    t, hk, settings_.max_halvings);
+      system_.realize(s, Stage::Velocity);
+      throw DivergenceError(buf + why);
+    }
+    t += hk;
+  }
+  s.updTime() = t0 + dt;
+  Vector& q = s.updQ();
+  for (int i = 0; i < nq; ++i) q[i] = qm_[i];
+  Vector& u = s.updU();
+  for (int i = 0; i < n; ++i) u[i] = um_[i];
+  system_.realize(s, Stage::Velocity);
+}
+
+bool ImplicitStepper::SubStepOwn(const State& s, double h, std::string* why) {
+  const int n = static_cast<int>(um_.size()), nq = static_cast<int>(qm_.size());
+  const size_t un = static_cast<size_t>(n);
+  dyn_->SetQ(qm_.data());
+  dyn_->SetU(um_.data());
+  const Vec3 g = gravity_ ? gravity_->getGravityVector(s) : Vec3(0);
+  dyn_->BiasForces(g, tau_.data());
+  M_.resize(un * un);
+  dyn_->MassMatrix(M_.data());
+  for (auto* v : {&a_, &u0_, &scale_, &fj_, &Kj_, &Dj_, &R_, &du_, &u_, &trial_}) v->resize(un);
+  for (int i = 0; i < n; ++i) {
+    a_[i] = fother_[i] - tau_[i];
+    u0_[i] = um_[i];
+    scale_[i] = 1 / M_[i * n + i];
+  }
+  for (size_t k = 0; k < slot_body_.size(); ++k) {
+    slot_X_[k] = dyn_->BodyTransform(slot_body_[k]);
+    slot_V_[k] = dyn_->BodyVelocity(slot_body_[k]);
+  }
+  CollectContacts(s, h);
+  if (!Newton(s, h, qm_.data(), nq, true, why)) return false;
+  for (size_t k = 0; k < n_active_; ++k) force_[active_[k].index] = Vec3(active_[k].F[0], active_[k].F[1], active_[k].F[2]);
+  qd_.resize(static_cast<size_t>(nq));
+  dyn_->MultiplyByN(u_.data(), qd_.data());
+  for (int i = 0; i < nq; ++i) qm_[i] += h * qd_[i];
+  dyn_->NormalizeQuaternions(qm_.data());
+  um_ = u_;
   ++stats_.substeps;
   return true;
 }

@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "step/contact_shape.hpp"
-#include "step/tree_kinematics.hpp"
+#include "step/tree_dynamics.hpp"
 
 namespace salamander::step {
 
@@ -63,6 +63,11 @@ class JointForceModel {
 };
 
 struct ImplicitSettings {
+  /// The multi-rate tick (DESIGN 13.7): one Simbody realization per Advance(); the sub-steps
+  /// run on TreeDynamics (poses, M, Jacobians and the bias forces re-evaluated from each
+  /// sub-step's q and u) with the force subsystem's other forces (water, external) held at
+  /// the tick's start. Gravity, if the stepper is given it, is re-evaluated per sub-step.
+  bool multirate = false;
   int max_newton_iterations = 30;
   int max_halvings = 4;           ///< a failing sub-step is retried in halves this deep
   double velocity_tolerance = 1e-9;  ///< Newton converged when |du| below this (m/s, rad/s)
@@ -78,12 +83,16 @@ struct ImplicitStats {
 
 class ImplicitStepper {
  public:
+  /// `gravity` (optional) lets the multi-rate tick re-evaluate gravity at every sub-step;
+  /// without it gravity is held over the tick like the other forces.
   ImplicitStepper(const SimTK::MultibodySystem& system, std::vector<PointContact> contacts,
-                  ContactLaw law, const JointForceModel* joints, ImplicitSettings settings = {});
+                  ContactLaw law, const JointForceModel* joints, ImplicitSettings settings = {},
+                  const SimTK::Force::Gravity* gravity = nullptr);
 
   /// Advances `s` by `dt` in `substeps` equal sub-steps. On return `s` is realized to Velocity.
   /// @throws DivergenceError if a sub-step cannot be solved.
   void Advance(SimTK::State& s, double dt, int substeps);
+  const ImplicitSettings& settings() const { return settings_; }
 
   /// Ground force on each contact (ground frame, N) as applied over the last sub-step, and
   /// the contact point it acted at; zero for contacts off the ground.
@@ -93,6 +102,14 @@ class ImplicitStepper {
 
  private:
   bool SubStep(SimTK::State& s, double h, std::string* why);
+  void AdvanceMultirate(SimTK::State& s, double dt, int substeps);
+  bool SubStepOwn(const SimTK::State& s, double h, std::string* why);
+  // The contacts that may touch during a sub-step of length h, from slot_X_ and slot_V_, with
+  // their Jacobians (own tree kinematics or dynamics, else Simbody's at s).
+  void CollectContacts(const SimTK::State& s, double h);
+  // Newton on u1 from u0_ with M_, a_ and the active contacts; the joint forces at
+  // q0 + h N u (N from the tree dynamics if `own_n`, else Simbody's at s). Leaves u1 in u_.
+  bool Newton(const SimTK::State& s, double h, const double* q0, int nq, bool own_n, std::string* why);
 
   const SimTK::MultibodySystem& system_;
   const SimTK::SimbodyMatterSubsystem& matter_;
@@ -110,8 +127,13 @@ class ImplicitStepper {
     SimTK::Vec3 F;                                     // force at the last evaluation, N
     double G[3][3] = {};                               // dF/dv there (SimTK::Mat33 trips gcc's -Warray-bounds)
   };
-  bool own_kinematics_;                  // the tree is Pin/Universal/Free only (TreeKinematics)
-  std::unique_ptr<TreeKinematics> kin_;  // made at the first sub-step; null: Simbody's calcM and station Jacobians
+  bool own_kinematics_;                 // the tree is Pin/Universal/Free only (TreeDynamics)
+  // Own tree kinematics and dynamics, made at the first sub-step (implicit_euler: M and the
+  // contact Jacobians at the realized q; the multi-rate tick: everything per sub-step); null
+  // for other trees: Simbody's calcM and station Jacobians.
+  std::unique_ptr<TreeDynamics> dyn_;
+  const SimTK::Force::Gravity* gravity_ = nullptr;
+  std::vector<double> qm_, um_, qstart_, ustart_, fother_, tau_, qd_;  // multi-rate tick scratch
   std::vector<Active> active_;  // a pool: the first n_active_ are this sub-step's
   size_t n_active_ = 0;
   std::vector<double> M_;
