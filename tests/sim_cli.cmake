@@ -9,7 +9,8 @@ if(TARGET salamander-sim)
     TIMEOUT 300)
   target_compile_definitions(test_sim_cli PRIVATE
     SALAMANDER_SIM_EXE="$<TARGET_FILE:salamander-sim>"
+    SALAMANDER_ANALYZE_EXE="$<TARGET_FILE:salamander-analyze>"
     SALAMANDER_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/sim_cli_out")
   # Every shipped trial's plugin must be built (ShippedTrialsLoadAndSetOnlyTrialKeys creates it).
-  add_dependencies(test_sim_cli salamander-sim salamander_plugins)
+  add_dependencies(test_sim_cli salamander-sim salamander-analyze salamander_plugins)
 endif()

@@ -317,7 +317,56 @@ TEST(TrialFiles, MayNotOverrideModelValues) {
   r = Sim("--config standing --quiet --set ground.foot_friction=2");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_CONTAINS(r.out, "--set 'ground.foot_friction=2': key 'ground' is a model key");
+  EXPECT_CONTAINS(r.out, "--model-set KEY=VALUE");
   EXPECT_CONTAINS(r.out, "--model FILE");
+}
+
+// --model-set (issue 20 item 7): a variant of the paper's model from the command line, labelled
+// by its hash and its number of changed values in the summary, the text and the log, and
+// analysed from the log with its own values.
+TEST(ModelSet, AVariantIsLabelledAndAnalysedWithItsOwnValues) {
+  const std::string paper = WorkFile("modelset_paper.json"), variant = WorkFile("modelset_variant.json"),
+                    log = WorkFile("modelset_variant.lcmlog"), analysed = WorkFile("modelset_analysed.json");
+  std::filesystem::remove(log);
+  RunResult r = Sim("--config walking --duration 0.3 --quiet --summary-json " + Quote(paper));
+  ASSERT_EQ(r.rc, 0) << r.out;
+  r = Sim("--config walking --duration 0.3 --model-set ground.foot_friction=0.5 --model-set "
+          "water.density_kg_m3=1000 --summary-json " + Quote(variant) + " --log " + Quote(log));
+  ASSERT_EQ(r.rc, 0) << r.out;
+  // Only the value that differs counts (the density is the paper's own 1000).
+  EXPECT_CONTAINS(r.out, "model: a variant of the paper's model: 1 value changed (foot_friction), hash ");
+  const Json jp = ParseJsonFile(paper), jv = ParseJsonFile(variant);
+  ASSERT_EQ(jp["model_variant"].type, Json::kNumber);
+  EXPECT_EQ(jp["model_variant"].num, 0);
+  EXPECT_EQ(jv["model_variant"].num, 1);
+  ASSERT_EQ(jv["model"].type, Json::kString);
+  EXPECT_EQ(jv["model"].str.size(), 16u);
+  EXPECT_NE(jv["model"].str, jp["model"].str);
+  EXPECT_NE(jv["distance_m"].num, jp["distance_m"].num);  // the friction acted
+
+  // salamander-analyze takes the variant from the log: the same numbers and the same label.
+  const std::string analyze = std::string("env -u SALAMANDER_CONFIG_PATH ") + Quote(SALAMANDER_ANALYZE_EXE) + " " +
+                              Quote(log) + " --json " + Quote(analysed) + " 2>&1";
+  FILE* p = popen(analyze.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  ASSERT_EQ(pclose(p), 0) << out;
+  EXPECT_CONTAINS(out, "model: a variant of the paper's model: 1 value changed (foot_friction), hash " + jv["model"].str);
+  const Json ja = ParseJsonFile(analysed);
+  EXPECT_EQ(ja["model"].str, jv["model"].str);
+  EXPECT_EQ(ja["model_variant"].num, 1);
+  for (const char* k : {"distance_m", "speed_bl_s", "cost_of_transport"}) EXPECT_EQ(ja[k].num, jv[k].num) << k;
+
+  // A misspelt key names the option and its argument; --print-config shows the variant.
+  r = Sim("--config walking --model-set ground.foot_frction=0.5 --quiet");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "--model-set 'ground.foot_frction=0.5': unknown key 'ground.foot_frction'");
+  r = Sim("--config walking --model-set ground.foot_friction=0.5 --print-config");
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_CONTAINS(r.out, "a variant of the paper's model: 1 value changed (foot_friction)");
+  EXPECT_CONTAINS(r.out, "foot_friction: 0.5");
 }
 
 TEST(TrialFiles, ShippedTrialsLoadAndSetOnlyTrialKeys) {

@@ -200,7 +200,9 @@ std::string AnalyzeOne(const std::string& log, const Options& opt) {
       std::printf("\n");
     }
   }
-  return salamander::MetricsToJson(m, c.samples.back().time_s, status, 0.0);
+  const std::vector<std::string> changes = salamander::PaperModelDifferences(mp);
+  if (!changes.empty()) std::printf("model: %s\n", salamander::ModelLabel(mp, changes).c_str());
+  return salamander::WithModelKeys(salamander::MetricsToJson(m, c.samples.back().time_s, status, 0.0), mp, changes);
 }
 
 }  // namespace

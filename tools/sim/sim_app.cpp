@@ -36,7 +36,11 @@ Runs one trial of the salamander model and prints a summary.
 
   --config FILE|NAME     trial file (a path: absolute, ./ or ../, or a folder and .yaml), or a
                          name looked up in the config folders below (e.g. walking, walking.yaml)
-  --model FILE|NAME      model file or name (default: model/salamander)
+  --model FILE|NAME      model file or name (default: model/salamander, the paper's)
+  --model-set KEY=VALUE  override a key of the model by its dotted path, e.g.
+                         --model-set ground.foot_friction=0.5 (repeatable): a model variant,
+                         labelled in the summary ("model": its hash, "model_variant": the
+                         number of values that differ from the paper's model) and the log
   --controller NAME|PATH controller plugin; replaces the config's controller section
                          (its parameters take their defaults unless --set gives them)
   --set KEY=VALUE        override a key of the trial file by its dotted path, e.g.
@@ -118,7 +122,7 @@ diverged or the controller failed, crashed, exited or hung; 130/143 interrupted 
 struct Args {
   std::string config, model = "model/salamander", controller, summary_json, timing_json, lcm_url, log,
                       snapshot, resume;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, model_sets;
   std::string duration, seed;  // as given; checked by the config loader against the key table
   double realtime = 0, snapshot_at = -1, plugin_timeout = kDefaultPluginCallTimeoutS;
   bool print_config = false, list_plugins = false, list_configs = false, quiet = false;
@@ -181,6 +185,7 @@ Args Parse(int argc, char** argv, bool* done) {
     else if (f == "--model") a.model = value();
     else if (f == "--controller") a.controller = value();
     else if (f == "--set") a.sets.push_back(value());
+    else if (f == "--model-set") a.model_sets.push_back(value());
     else if (f == "--duration") a.duration = value();
     else if (f == "--seed") a.seed = value();
     else if (f == "--summary-json") a.summary_json = value();
@@ -316,6 +321,7 @@ int Run(int argc, char** argv) {
   spec.model = a.model;
   spec.controller = a.controller;
   spec.sets = a.sets;
+  spec.model_sets = a.model_sets;
   spec.duration_s = a.duration;
   spec.seed = a.seed;
   const ResolvedTrial trial = ResolveTrial(spec);
@@ -360,9 +366,14 @@ int Run(int argc, char** argv) {
               << ", parameters with defaults:\n";
     std::istringstream ps(controller.ResolvedParamsYaml());
     for (std::string line; std::getline(ps, line);) std::cout << "#   " << line << "\n";
-    std::cout << "# model: " << model_path << "\n";
-    std::ifstream mf(model_path);
-    for (std::string line; std::getline(mf, line);) std::cout << "#   " << line << "\n";
+    std::cout << "# model: " << model_path << ", " << ModelLabel(model, trial.model_changes) << "\n";
+    if (a.model_sets.empty()) {
+      std::ifstream mf(model_path);
+      for (std::string line; std::getline(mf, line);) std::cout << "#   " << line << "\n";
+    } else {
+      std::istringstream mf(model.yaml);  // the file with the --model-set values
+      for (std::string line; std::getline(mf, line);) std::cout << "#   " << line << "\n";
+    }
     return 0;
   }
   if (!a.quiet) std::fprintf(stderr, "controller: %s (%s)\n", controller.name().c_str(), plugin_path.c_str());
@@ -395,13 +406,15 @@ int Run(int argc, char** argv) {
     std::printf("trial: %s (controller %s, seed %llu)\n%s", config_path.c_str(), controller.name().c_str(),
                 static_cast<unsigned long long>(cfg.sim.seed), r.sim_description.c_str());
     PrintSummary(r, r.metrics, cfg.sim.environment == Environment::kGround);
+    if (!trial.model_changes.empty()) std::printf("model: %s\n", ModelLabel(model, trial.model_changes).c_str());
   } else if (r.status != "ok") {
     std::fprintf(stderr, "salamander-sim: %s: %s\n", r.status.c_str(), r.diagnosis.c_str());
   }
   if (!a.summary_json.empty()) {
     Metrics m = r.metrics;
     if (!r.has_metrics) m = Metrics{};
-    WriteFileAtomically(a.summary_json, MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor) + "\n",
+    WriteFileAtomically(a.summary_json,
+                        WithModelKeys(MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor), model, trial.model_changes) + "\n",
                         "--summary-json");
   }
   if (!a.timing_json.empty()) {

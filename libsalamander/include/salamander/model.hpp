@@ -98,6 +98,9 @@ ModelParams LoadModelFile(const std::string& path);
 std::string ModelText(const ModelParams& model);
 /// HashText(ModelText(model)): the identity of a model variant, whatever file it came from.
 std::string ModelHash(const ModelParams& model);
+/// The ModelText keys whose values differ between `model` and `base` (in ModelText's order;
+/// a different segment count is the one key "segments"): what makes `model` a variant of `base`.
+std::vector<std::string> ModelDifferences(const ModelParams& model, const ModelParams& base);
 
 /// Joint and muscle naming (DESIGN 4-5). Joint angles: axial positive = bends left;
 /// protraction positive = limb forward; abduction positive = foot up; knee/elbow = the angle

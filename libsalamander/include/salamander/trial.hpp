@@ -53,8 +53,8 @@ const std::vector<NumericKey>& TrialNumericKeys();
 size_t MaxChannelPrefixLength();
 
 /// Applies "a.b=value" arguments of --set to `root` in order; messages name the argument
-/// ("--set 'trial.seed=x': ..."). @throws ConfigError.
-void ApplySetArguments(ConfigNode& root, const std::vector<std::string>& sets);
+/// ("--set 'trial.seed=x': ...", or `option` instead of --set, e.g. --model-set). @throws ConfigError.
+void ApplySetArguments(ConfigNode& root, const std::vector<std::string>& sets, const std::string& option = "--set");
 
 /// Loads a trial file and applies `sets` ("a.b=value", in order).
 /// @throws ConfigError with file:line (or "--set 'ARG'").

@@ -15,12 +15,16 @@
 
 namespace salamander {
 
+/// The paper's model, the default of TrialSpec::model (a config name).
+inline constexpr const char* kPaperModel = "model/salamander";
+
 /// What a host is given, as written by the user.
 struct TrialSpec {
   std::string config;                     ///< trial name or path (FindConfigFile)
-  std::string model = "model/salamander"; ///< model name or path
+  std::string model = kPaperModel;        ///< model name or path
   std::string controller;                 ///< replaces the config's controller section ("": keep)
   std::vector<std::string> sets;          ///< "a.b=value" overrides, applied in order
+  std::vector<std::string> model_sets;    ///< "a.b=value" overrides of the model (--model-set), in order
   std::string duration_s;                 ///< as given ("": the config's); checked like the file key
   std::string seed;                       ///< as given ("": the config's); an unsigned 64-bit integer
 };
@@ -30,6 +34,9 @@ struct ResolvedTrial {
   std::string config_path;
   ModelParams model;
   std::string model_path;
+  /// The model's keys (ModelText's) that differ from the paper's model
+  /// (config/model/salamander.yaml): empty for the paper's model, else a variant.
+  std::vector<std::string> model_changes;
   /// Sentences a host should show (a file of a config's name in the current directory that is
   /// not used, FindConfigFile).
   std::vector<std::string> notes;
@@ -40,6 +47,15 @@ struct ResolvedTrial {
 /// applied to the document and checked by the loader like the file's own keys.
 /// @throws ConfigError (file:line, or the argument), std::runtime_error for a config not found.
 ResolvedTrial ResolveTrial(const TrialSpec& spec);
+
+/// The keys of `model` that differ from the paper's model (ModelDifferences against kPaperModel).
+std::vector<std::string> PaperModelDifferences(const ModelParams& model);
+/// "the paper's model (hash H)" or "a variant of the paper's model: N values changed (k1, k2,
+/// ...), hash H": results of a variant are never labelled as the paper's.
+std::string ModelLabel(const ModelParams& model, const std::vector<std::string>& changes);
+/// A summary JSON object with the model's identity appended: "model" (ModelHash) and
+/// "model_variant" (the number of values that differ from the paper's model; 0 for it).
+std::string WithModelKeys(std::string json, const ModelParams& model, const std::vector<std::string>& changes);
 
 /// What a controller is told for this trial: the model's muscle and joint names, the control
 /// step and the seed of `config`.

@@ -1,6 +1,7 @@
 #include "salamander/model.hpp"
 
 #include <cmath>
+#include <sstream>
 
 namespace salamander {
 namespace {
@@ -359,6 +360,24 @@ std::string ModelText(const ModelParams& p) {
 }
 
 std::string ModelHash(const ModelParams& model) { return HashText(ModelText(model)); }
+
+std::vector<std::string> ModelDifferences(const ModelParams& model, const ModelParams& base) {
+  auto lines = [](const std::string& text) {
+    std::vector<std::pair<std::string, std::string>> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      const size_t sp = line.find(' ');
+      out.emplace_back(line.substr(0, sp), sp == std::string::npos ? "" : line.substr(sp + 1));
+    }
+    return out;
+  };
+  const auto a = lines(ModelText(model)), b = lines(ModelText(base));
+  if (a.size() != b.size()) return {"segments"};
+  std::vector<std::string> diff;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].first != b[i].first || a[i].second != b[i].second) diff.push_back(a[i].first);
+  return diff;
+}
 
 
 }  // namespace salamander

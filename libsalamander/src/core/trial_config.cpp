@@ -82,9 +82,9 @@ size_t MaxChannelPrefixLength() {
   return kMaxLcmChannelLength - longest;
 }
 
-void ApplySetArguments(ConfigNode& root, const std::vector<std::string>& sets) {
+void ApplySetArguments(ConfigNode& root, const std::vector<std::string>& sets, const std::string& option) {
   for (const std::string& arg : sets) {
-    const std::string source = "--set '" + arg + "'";
+    const std::string source = option + " '" + arg + "'";
     auto kv = ParseSetArgument(arg, source);
     root.Set(kv.first, kv.second, source);
   }
@@ -143,8 +143,9 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
     for (const char* model_key : {"body", "legs", "joint_stops", "muscles", "ground", "water"})
       if (k == model_key)
         root[k].Fail("key '" + k + "' is a model key (the model file, e.g. config/model/salamander.yaml), "
-                     "not a trial key: a trial may not change the model; give a changed copy of the model "
-                     "with --model FILE (salamander-analyze labels it by the hash of its values)");
+                     "not a trial key: a trial may not change the model; change the model with --model-set "
+                     "KEY=VALUE (e.g. --model-set " + k + ".KEY=VALUE) or give a changed copy with --model FILE "
+                     "(a variant is labelled by the hash of its values)");
   root.CheckKeys({"trial", "simulation", "telemetry", "controller"});
   if (!root.Has("trial")) root.Set("trial", "{}", file);
   ConfigNode trial = root["trial"];

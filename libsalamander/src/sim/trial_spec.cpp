@@ -18,8 +18,34 @@ ResolvedTrial ResolveTrial(const TrialSpec& spec) {
   note.clear();
   t.model_path = FindConfigFile(spec.model, &note);
   if (!note.empty()) t.notes.push_back("--model " + note);
-  t.model = LoadModelFile(t.model_path);
+  ConfigNode model_root = ConfigNode::LoadFile(t.model_path);
+  ApplySetArguments(model_root, spec.model_sets, "--model-set");
+  t.model = LoadModel(model_root);
+  t.model_changes = PaperModelDifferences(t.model);
   return t;
+}
+
+std::vector<std::string> PaperModelDifferences(const ModelParams& model) {
+  return ModelDifferences(model, LoadModelFile(FindConfigFile(kPaperModel)));
+}
+
+std::string ModelLabel(const ModelParams& model, const std::vector<std::string>& changes) {
+  const std::string hash = ModelHash(model);
+  if (changes.empty()) return "the paper's model (hash " + hash + ")";
+  std::string keys;
+  for (size_t i = 0; i < changes.size() && i < 5; ++i) keys += (i ? ", " : "") + changes[i];
+  if (changes.size() > 5) keys += ", ...";
+  return "a variant of the paper's model: " + std::to_string(changes.size()) + " value" +
+         (changes.size() == 1 ? "" : "s") + " changed (" + keys + "), hash " + hash;
+}
+
+std::string WithModelKeys(std::string json, const ModelParams& model, const std::vector<std::string>& changes) {
+  const size_t close = json.rfind('}');
+  if (close == std::string::npos) return json;
+  size_t end = close;
+  while (end > 0 && (json[end - 1] == '\n' || json[end - 1] == ' ')) --end;
+  return json.substr(0, end) + ",\n  \"model\": \"" + ModelHash(model) + "\",\n  \"model_variant\": " +
+         std::to_string(changes.size()) + "\n" + json.substr(close);
 }
 
 ControllerSetup ControllerSetupFor(const TrialConfig& config) {
