@@ -180,11 +180,13 @@ class PythonController : public Controller {
 class PyTrial {
  public:
   PyTrial(std::string config, std::vector<std::string> sets, std::string model, py::object controller,
-          std::optional<std::string> seed, std::optional<std::string> duration_s, std::optional<std::string> log)
+          std::optional<std::string> seed, std::optional<std::string> duration_s, std::optional<std::string> log,
+          std::vector<std::string> model_sets)
       : controller_obj_(std::move(controller)), log_(log.value_or("")) {
     spec_.config = std::move(config);
     spec_.sets = std::move(sets);
     spec_.model = std::move(model);
+    spec_.model_sets = std::move(model_sets);
     if (seed) spec_.seed = *seed;
     if (duration_s) spec_.duration_s = *duration_s;
     if (py::isinstance<py::str>(controller_obj_)) spec_.controller = controller_obj_.cast<std::string>();
@@ -259,6 +261,8 @@ class PyTrial {
   std::vector<std::string> joint_names() const { return Get().simulation().joint_names(); }
   std::vector<std::string> segment_names() const { return Get().simulation().segment_names(); }
   std::string config_path() const { return resolved_->config_path; }
+  std::string model_hash() const { return ModelHash(resolved_->model); }
+  std::vector<std::string> model_changes() const { return resolved_->model_changes; }
   std::string config_text() const { return resolved_->config.root.Dump(); }
   std::string controller_name() const { return controller_->name(); }
   uint64_t seed() const { return resolved_->config.sim.seed; }
@@ -348,19 +352,23 @@ sets        "key=value" overrides, as --set, in order
 controller  None: the config's plugin; a plugin name or path; or a callable given the sensors
             (a dict) and returning one activation per muscle (trial.muscle_names order)
 seed        an integer (overrides trial.seed); duration_s overrides trial.duration_s
-log         write an LCM log of the trial, as salamander-sim --log)")
+log         write an LCM log of the trial, as salamander-sim --log
+model_sets  "key=value" overrides of the model, as --model-set (model_hash and model_changes
+            tell a variant from the paper's model))")
       .def(py::init([](std::string config, std::vector<std::string> sets, std::string model, py::object controller,
-                       py::object seed, py::object duration_s, std::optional<std::string> log) {
+                       py::object seed, py::object duration_s, std::optional<std::string> log,
+                       std::vector<std::string> model_sets) {
              std::optional<std::string> seed_text, duration_text;
              if (!seed.is_none()) seed_text = std::string(py::str(seed));
              // Python's shortest round-trip text of the number, as a user would write it.
              if (!duration_s.is_none()) duration_text = std::string(py::str(py::float_(duration_s)));
              return std::make_unique<PyTrial>(std::move(config), std::move(sets), std::move(model),
-                                              std::move(controller), seed_text, duration_text, std::move(log));
+                                              std::move(controller), seed_text, duration_text, std::move(log),
+                                              std::move(model_sets));
            }),
            py::arg("config"), py::arg("sets") = std::vector<std::string>{}, py::arg("model") = "model/salamander",
            py::arg("controller") = py::none(), py::arg("seed") = py::none(), py::arg("duration_s") = py::none(),
-           py::arg("log") = py::none())
+           py::arg("log") = py::none(), py::arg("model_sets") = std::vector<std::string>{})
       .def(
           "reset",
           [](PyTrial& t, py::object seed) {
@@ -388,6 +396,9 @@ log         write an LCM log of the trial, as salamander-sim --log)")
       .def_property_readonly("joint_names", &PyTrial::joint_names)
       .def_property_readonly("segment_names", &PyTrial::segment_names)
       .def_property_readonly("config_path", &PyTrial::config_path)
+      .def_property_readonly("model_hash", &PyTrial::model_hash, "The hash of the model's values (ModelHash).")
+      .def_property_readonly("model_changes", &PyTrial::model_changes,
+                             "The model keys that differ from the paper's model (empty: the paper's).")
       .def_property_readonly("config_text", &PyTrial::config_text)
       .def_property_readonly("controller_name", &PyTrial::controller_name)
       .def_property_readonly("seed", &PyTrial::seed);

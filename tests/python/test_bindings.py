@@ -274,3 +274,15 @@ def test_a_python_controller_may_declare_its_gait_period():
     broken.gait_period_s = "soon"
     r = salamander.Trial("standing", duration_s=0.02, controller=broken).run()
     assert r["status"] == "controller_failed" and "gait_period_s is not a number" in r["diagnosis"]
+
+
+def test_model_sets_make_a_labelled_variant():
+    paper = salamander.Trial("standing", duration_s=0.05)
+    variant = salamander.Trial("standing", duration_s=0.05, model_sets=["ground.foot_friction=0.5"])
+    same = salamander.Trial("standing", duration_s=0.05, model_sets=["ground.foot_friction=1.0"])
+    assert paper.model_changes == [] and same.model_changes == []
+    assert same.model_hash == paper.model_hash
+    assert variant.model_changes == ["foot_friction"]
+    assert variant.model_hash != paper.model_hash and len(variant.model_hash) == 16
+    with pytest.raises(salamander.ConfigError, match=r"--model-set 'ground.foot_frction=1': unknown key"):
+        salamander.Trial("standing", model_sets=["ground.foot_frction=1"])
