@@ -15,6 +15,14 @@ target_include_directories(readme_example PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 configure_file(${README_EXAMPLE_BODY} ${CMAKE_CURRENT_BINARY_DIR}/readme_example_body.inc COPYONLY)
 target_link_libraries(readme_example PRIVATE salamander::salamander)
 
+# The README's plugin example, as written (run_consumer_test.sh extracts it), with the helper
+# and the commands the README shows.
+if(README_PLUGIN)
+  configure_file(${README_PLUGIN} ${CMAKE_CURRENT_BINARY_DIR}/constant.cpp COPYONLY)
+  salamander_add_plugin(constant SOURCES ${CMAKE_CURRENT_BINARY_DIR}/constant.cpp
+    OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
+
 # An out-of-tree controller plugin built with the installed helper.
 salamander_add_plugin(consumer_plugin SOURCES plugin.cpp NAME consumer_plugin
   OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -13,8 +13,14 @@ cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
 awk '/<!-- readme-example:/ {mark = 1; next} mark && /^```cpp/ {on = 1; next} on && /^```/ {exit}
      on && !/^#include/ {print}' "$src/README.md" > "$tmp/readme_example_body.inc"
 [ -s "$tmp/readme_example_body.inc" ] || { echo "no readme-example block in README.md"; exit 1; }
+# The README's plugin example (the fenced block after its readme-plugin marker) as it stands,
+# built as the plugin `constant` with the helper and run below.
+awk '/<!-- readme-plugin:/ {mark = 1; next} mark && /^```cpp/ {on = 1; next} on && /^```/ {exit}
+     on {print}' "$src/README.md" > "$tmp/readme_plugin.cpp"
+[ -s "$tmp/readme_plugin.cpp" ] || { echo "no readme-plugin block in README.md"; exit 1; }
 cmake -S "$src/tests/consumer" -B "$tmp/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$tmp/prefix" -DREADME_EXAMPLE_BODY="$tmp/readme_example_body.inc" > "$tmp/configure.log"
+  -DCMAKE_PREFIX_PATH="$tmp/prefix" -DREADME_EXAMPLE_BODY="$tmp/readme_example_body.inc" \
+  -DREADME_PLUGIN="$tmp/readme_plugin.cpp" > "$tmp/configure.log"
 cmake --build "$tmp/build" > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 grep -q -- "-DNDEBUG" "$tmp/build/compile_commands.json" 2>/dev/null || \
   grep -rq -- "-DNDEBUG" "$tmp/build/build.ninja"
@@ -28,6 +34,11 @@ sim="$tmp/prefix/bin/salamander-sim"
   --set controller.consumer_plugin.level=0.05 --duration 0.2 --summary-json "$tmp/out.json" 2> "$tmp/err1.log"
 grep -q "\"status\": \"ok\"" "$tmp/out.json"
 grep -q "consumer_plugin.so" "$tmp/err1.log"
+# The README's plugin, by path, with its parameter.
+"$sim" --config standing --controller "$tmp/build/constant.so" --set controller.constant.level=0.05 \
+  --duration 0.1 --summary-json "$tmp/out-readme.json" 2> "$tmp/err3.log" || { cat "$tmp/err3.log"; exit 1; }
+grep -q "\"status\": \"ok\"" "$tmp/out-readme.json"
+echo "README plugin: ok"
 # `prescribed` by name: the installed library searches only its own prefix.
 "$sim" --config standing --controller prescribed --print-config > "$tmp/print.txt"
 grep -q "# controller 'prescribed' from $tmp/prefix/lib/salamander/plugins/prescribed.so" "$tmp/print.txt"
