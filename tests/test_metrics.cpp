@@ -303,6 +303,11 @@ TEST(Metrics, FootAlwaysDownHasNoStanceDuration) {
   EXPECT_TRUE(std::isnan(m.swing_s[1]));
   EXPECT_NEAR(m.stance_s[2], 0.25, 1e-9);
   EXPECT_NEAR(m.swing_s[3], 0.25, 1e-9);
+  // Each missing mean says why, per limb; the limbs that have one have no reason.
+  EXPECT_EQ(m.undefined.at("stance_s.lf"), "lf was down throughout the window 1.00–5.00 s: no complete stance phase");
+  EXPECT_EQ(m.undefined.at("swing_s.rf"), "rf was up throughout the window 1.00–5.00 s: no complete swing phase");
+  EXPECT_EQ(m.undefined.count("stance_s.lh"), 0u);
+  EXPECT_EQ(m.undefined.count("duty_factor"), 0u);
 }
 
 // Every complete stance and swing phase, from a foot-down sequence with known run lengths.
@@ -554,6 +559,33 @@ TEST(Metrics, WaterHasNoGaitAndJsonNulls) {
   EXPECT_TRUE(JsonChecker(json).Parse(keys)) << json;
 }
 
+// In water the gait and ground-contact keys are null because they do not apply: listed in
+// "not_applicable", with no "undefined" reason; the kinematic metrics stay measured.
+TEST(Metrics, WaterGaitKeysAreNotApplicableNotUndefined) {
+  MetricsOptions o = WalkOptions();
+  o.on_ground = false;
+  const Metrics m = ComputeMetrics(MakeWalk(), o);
+  const std::vector<std::string> gait = {"duty_factor",       "support_fraction",  "stance_s",
+                                         "swing_s",           "stance_durations_s", "swing_durations_s",
+                                         "stance_starts_s",   "swing_starts_s",    "body_contact_fraction"};
+  EXPECT_EQ(m.not_applicable, gait);
+  EXPECT_TRUE(m.undefined.empty()) << m.undefined.begin()->first << ": " << m.undefined.begin()->second;
+  const std::string json = MetricsToJson(m, 5.0, "ok", 1.0);
+  std::vector<std::string> keys;
+  ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
+  EXPECT_EQ(JsonField(json, "undefined"), "{}");
+  EXPECT_NE(json.find("\"not_applicable\": [\"duty_factor\", \"support_fraction\", \"stance_s\", \"swing_s\", "
+                      "\"stance_durations_s\", \"swing_durations_s\", \"stance_starts_s\", \"swing_starts_s\", "
+                      "\"body_contact_fraction\"]"),
+            std::string::npos)
+      << json;
+  EXPECT_EQ(salamander::MetricText(m, "duty_factor", m.duty_factor[0], "%.3f"), "not applicable (in water)");
+  // The same walk on the ground has every gait metric and nothing not applicable.
+  const Metrics g = ComputeMetrics(MakeWalk(), WalkOptions());
+  EXPECT_TRUE(g.not_applicable.empty());
+  EXPECT_NE(MetricsToJson(g, 5.0, "ok", 1.0).find("\"not_applicable\": []"), std::string::npos);
+}
+
 // --- (6) cost of transport ---------------------------------------------------------------
 
 TEST(Metrics, CostOfTransport) {
@@ -577,6 +609,56 @@ TEST(Metrics, CostOfTransportWithoutDistanceIsNaN) {
   EXPECT_FALSE(m.forward);
   EXPECT_NEAR(m.muscle_work_J, kWalkWork, 1e-15);
   EXPECT_EQ(JsonField(MetricsToJson(m, 5.0, "ok", 1.0), "cost_of_transport"), "null");
+  EXPECT_EQ(m.undefined.at("cost_of_transport"),
+            "the trial moved 0 mm in all, less than 0.001 mm: no distance to divide the muscle work by");
+  EXPECT_EQ(m.undefined.at("heading_change_deg"), "no COM displacement over the last cycle (4.50–5.00 s)");
+  EXPECT_EQ(m.undefined.count("speed_m_s"), 0u);  // 0 m/s is a measurement
+}
+
+// A body that hardly moves (standing: its COM drifts 0.6 mm in 5 s) has no direction of
+// locomotion: the heading is null and says by how much the displacement fell short of contact
+// creep at v_t over the cycle; its speed, near 0, stays a measured number.
+TEST(Metrics, StandingHasNoHeadingButASpeed) {
+  const auto drift = [](double v) {  // along 30 deg, 10 ms samples, 5 s
+    return MakeTrial(0.01, 501, [v](Sample& x, int, double t) {
+      x.com_m = {v * t * std::cos(kPi / 6), v * t * std::sin(kPi / 6), 0.01};
+      x.heading_rad = 0;
+      x.foot_down = {1, 1, 1, 1};
+    });
+  };
+  const MetricsOptions o;  // period unknown: 1 s cycles; v_t = 0.01 m/s
+  Metrics m = ComputeMetrics(drift(1.2e-4), o);
+  EXPECT_TRUE(std::isnan(m.heading_change_deg));
+  EXPECT_EQ(m.undefined.at("heading_change_deg"),
+            "moved 0.12 mm over the last cycle (4.00–5.00 s), less than the 10 mm that contact creep at the "
+            "friction transition velocity v_t = 0.01 m/s covers in 1.00 s");
+  EXPECT_NEAR(m.speed_m_s, 1.2e-4, 1e-12);
+  EXPECT_EQ(m.undefined.count("speed_m_s"), 0u);
+  EXPECT_EQ(m.undefined.count("speed_bl_s"), 0u);
+  const std::string json = MetricsToJson(m, 5.0, "ok", 1.0);
+  std::vector<std::string> keys;
+  ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
+  EXPECT_EQ(JsonField(json, "heading_change_deg"), "null");
+  EXPECT_NE(json.find("\"heading_change_deg\": \"moved 0.12 mm over the last cycle"), std::string::npos) << json;
+  EXPECT_EQ(salamander::MetricText(m, "heading_change_deg", m.heading_change_deg, "%.1f deg"),
+            "undefined (" + m.undefined.at("heading_change_deg") + ")");
+  // The threshold is the mean speed v_t over the cycle: just above it the direction is measured.
+  m = ComputeMetrics(drift(0.0101), o);
+  EXPECT_NEAR(m.heading_change_deg, 30.0, 1e-6);
+  EXPECT_EQ(m.undefined.count("heading_change_deg"), 0u);
+  EXPECT_TRUE(std::isnan(ComputeMetrics(drift(0.0099), o).heading_change_deg));
+  // It follows the model's v_t and the cycle: v_t = 0.1 mm/s measures the standing drift; with
+  // T = 0.5 s the shortfall is reported over the half-second cycle.
+  MetricsOptions slow = o;
+  slow.creep_speed_m_s = 1e-4;
+  EXPECT_NEAR(ComputeMetrics(drift(1.2e-4), slow).heading_change_deg, 30.0, 1e-6);
+  m = ComputeMetrics(drift(0.008), WalkOptions());
+  EXPECT_EQ(m.undefined.at("heading_change_deg"),
+            "moved 4 mm over the last cycle (4.50–5.00 s), less than the 5 mm that contact creep at the "
+            "friction transition velocity v_t = 0.01 m/s covers in 0.50 s");
+  MetricsOptions bad = o;
+  bad.creep_speed_m_s = -1;
+  EXPECT_THROW(ComputeMetrics(drift(0.01), bad), std::invalid_argument);
 }
 
 // --- (7) window rules and input errors ---------------------------------------------------
@@ -631,6 +713,57 @@ TEST(Metrics, ShortTrialFallsBack) {
   EXPECT_TRUE(std::isnan(m.speed_m_s));
   EXPECT_TRUE(std::isnan(m.duty_factor[0]));
   EXPECT_TRUE(std::isnan(m.heading_change_deg));
+}
+
+// Two short trials whose cycle windows are empty for different reasons say so with their own
+// numbers: a 1 s walk at T = 0.5 s, and a 2 s trial without a known period (1 s cycles).
+TEST(Metrics, ShortTrialsSayWhyTheirWindowIsEmpty) {
+  const Metrics a = ComputeMetrics(MakeWalk(kWalkV, 1001), WalkOptions());  // 0 .. 1 s
+  MetricsOptions unknown;
+  unknown.cycle_period_s = 0;
+  const Metrics b = ComputeMetrics(MakeCircle(1.0, 0.05, 2.0), unknown);  // 0 .. 2 s
+  ASSERT_TRUE(std::isnan(a.speed_m_s));
+  ASSERT_TRUE(std::isnan(b.speed_m_s));
+  const std::string why_a = a.undefined.at("speed_m_s");
+  const std::string why_b = b.undefined.at("speed_m_s");
+  EXPECT_EQ(why_a,
+            "window 1.00–1.00 s is empty: the trial ends at 1.00 s, where the window starts "
+            "(max(1 s, 2 cycles of 0.5 s) = 1.00 s)");
+  EXPECT_EQ(why_b,
+            "window 2.00–2.00 s is empty: the trial ends at 2.00 s, where the window starts "
+            "(max(1 s, 2 cycles of 1 s (period unknown)) = 2.00 s)");
+  EXPECT_NE(why_a, why_b);
+  // Every cycle metric of the window shares the reason; the heading has its own cycle and is
+  // measured in both.
+  for (const char* key : {"speed_bl_s", "duty_factor", "support_fraction", "stance_s", "swing_s",
+                          "body_contact_fraction"}) {
+    EXPECT_EQ(a.undefined.at(key), why_a) << key;
+    EXPECT_EQ(b.undefined.at(key), why_b) << key;
+  }
+  EXPECT_TRUE(std::isfinite(a.heading_change_deg));
+  EXPECT_TRUE(std::isfinite(b.heading_change_deg));
+  EXPECT_TRUE(a.not_applicable.empty());
+  // The JSON keeps the nulls and carries the reasons (strict JSON: no NaN token).
+  for (const Metrics* m : {&a, &b}) {
+    const std::string json = MetricsToJson(*m, 1.0, "ok", 1.0);
+    std::vector<std::string> keys;
+    ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
+    EXPECT_EQ(JsonField(json, "speed_m_s"), "null");
+    EXPECT_NE(json.find("\"speed_m_s\": \"" + m->undefined.at("speed_m_s") + "\""), std::string::npos) << json;
+    EXPECT_EQ(json.find("nan"), std::string::npos) << json;
+  }
+  // One sample: no time at all.
+  const Metrics one = ComputeMetrics(MakeWalk(kWalkV, 1), WalkOptions());
+  EXPECT_EQ(one.undefined.at("speed_m_s"), "one sample (t = 0.00 s): no time to measure over");
+  EXPECT_EQ(one.undefined.at("heading_change_deg"),
+            "one sample (t = 0.00 s): no displacement to take a direction from");
+  // A trial shorter than a cycle takes its heading from the first sample on, against creep over
+  // that time: in 0.3 s at 5 mm/s (with its 3 mm sway) the COM moves 2.32 mm, less than 3 mm.
+  const Metrics slow = ComputeMetrics(MakeWalk(0.005, 301), WalkOptions());
+  EXPECT_TRUE(std::isfinite(slow.speed_m_s));  // the window is the whole trial
+  EXPECT_EQ(slow.undefined.at("heading_change_deg"),
+            "moved 2.32 mm over 0.00–0.30 s (no full cycle of 0.5 s before 0.30 s), less than the 3 mm that "
+            "contact creep at the friction transition velocity v_t = 0.01 m/s covers in 0.30 s");
 }
 
 TEST(Metrics, EmptyInputThrows) {
@@ -724,8 +857,13 @@ TEST(Metrics, JsonHasTheStableKeysAndIsValid) {
       "stance_s",         "swing_s",        "stance_durations_s", "swing_durations_s",
       "stance_starts_s",  "swing_starts_s", "body_contact_fraction",
       "upright",          "forward",        "cost_of_transport", "muscle_work_J",
-      "real_time_factor", "window_start_s", "window_end_s"};
+      "real_time_factor", "window_start_s", "window_end_s", "undefined", "not_applicable"};
   EXPECT_EQ(keys, expected);
+  // Everything measured but the body contact, which these synthetic samples do not record.
+  EXPECT_EQ(JsonField(json, "undefined"),
+            "{\"body_contact_fraction\": \"the samples hold no body contact (body_touching: a log written before "
+            "0.2)\"}");
+  EXPECT_EQ(JsonField(json, "not_applicable"), "[]");
   EXPECT_EQ(JsonField(json, "status"), "\"ok\"");
   EXPECT_EQ(JsonField(json, "upright"), "true");
   EXPECT_EQ(JsonField(json, "forward"), "true");
@@ -755,7 +893,11 @@ TEST(Metrics, JsonWritesNonFiniteAsNullAndEscapes) {
                                          "failed: \"nan\"\\ at\n\tstep\x01", 1.0);
   std::vector<std::string> keys;
   ASSERT_TRUE(JsonChecker(json).Parse(keys)) << json;
-  EXPECT_EQ(keys.size(), 22u);
+  EXPECT_EQ(keys.size(), 24u);
+  // A Metrics filled by hand has no reasons: each null metric still gets one.
+  for (const char* k : {"distance_m", "speed_m_s", "heading_change_deg", "duty_factor.lf", "stance_s.rh",
+                        "support_fraction.4", "body_contact_fraction"})
+    EXPECT_NE(json.find(std::string("\"") + k + "\": \"not finite"), std::string::npos) << k << "\n" << json;
   EXPECT_EQ(JsonField(json, "body_contact_fraction"), "null");  // not recorded
   for (const char* k : {"sim_time_s", "distance_m", "speed_m_s", "speed_bl_s",
                         "heading_change_deg", "cost_of_transport", "muscle_work_J"}) {

@@ -211,6 +211,42 @@ Args Parse(int argc, char** argv, bool* done) {
   return a;
 }
 
+// The metrics part of the text summary. A metric that could not be measured prints its reason
+// (Metrics::undefined) instead of nan; in water the gait lines say they do not apply.
+void PrintMetricsText(const Metrics& m, bool on_ground) {
+  if (std::isfinite(m.speed_m_s))
+    std::printf("distance %.4f m; speed %.4f m/s = %.3f body lengths/s (window %.2f-%.2f s, %d cycles)\n",
+                m.distance_m, m.speed_m_s, m.speed_bl_s, m.window_start_s, m.window_end_s, m.num_cycles);
+  else
+    std::printf("distance %s; speed %s\n", MetricText(m, "distance_m", m.distance_m, "%.4f m").c_str(),
+                MetricText(m, "speed_m_s", m.speed_m_s, "%.4f m/s").c_str());  // the reason names the window
+  std::printf("heading change %s; upright %s; forward %s\n",
+              MetricText(m, "heading_change_deg", m.heading_change_deg, "%.1f deg").c_str(),
+              m.upright ? "yes" : "no", m.forward ? "yes" : "no");
+  if (on_ground && m.has_gait) {
+    if (std::isfinite(m.duty_factor[0]))
+      std::printf("duty factor   lf %.3f  rf %.3f  lh %.3f  rh %.3f\n", m.duty_factor[0], m.duty_factor[1],
+                  m.duty_factor[2], m.duty_factor[3]);
+    else
+      std::printf("duty factor   %s\n", MetricText(m, "duty_factor", m.duty_factor[0], "%.3f").c_str());
+    if (std::isfinite(m.support_fraction[0]))
+      std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
+                  m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
+    else
+      std::printf("feet down     %s\n", MetricText(m, "support_fraction", m.support_fraction[0], "%.3f").c_str());
+    if (std::isfinite(m.body_contact_fraction[0]))
+      std::printf("body on ground head %.3f  neck %.3f  trunk %.3f (share of the window)\n", m.body_contact_fraction[0],
+                  m.body_contact_fraction[1], m.body_contact_fraction[2]);
+    else
+      std::printf("body on ground %s\n",
+                  MetricText(m, "body_contact_fraction", m.body_contact_fraction[0], "%.3f").c_str());
+  } else {
+    std::printf("duty factor, feet down, stance and swing, body on ground: not applicable (in water)\n");
+  }
+  std::printf("muscle work %s; cost of transport %s\n", MetricText(m, "muscle_work_J", m.muscle_work_J, "%.4g J").c_str(),
+              MetricText(m, "cost_of_transport", m.cost_of_transport, "%.4g").c_str());
+}
+
 void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
   std::printf("status: %s%s%s\n", r.status.c_str(), r.diagnosis.empty() ? "" : " — ", r.diagnosis.c_str());
   std::printf("simulated %.3f s in %.3f s wall: real-time factor %.2f (%lld integrator steps)\n",
@@ -228,20 +264,7 @@ void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
                 f.kinetic_energy_J);
   }
   if (!r.has_metrics) return;
-  std::printf("distance %.4f m; speed %.4f m/s = %.3f body lengths/s (window %.2f-%.2f s, %d cycles)\n",
-              m.distance_m, m.speed_m_s, m.speed_bl_s, m.window_start_s, m.window_end_s, m.num_cycles);
-  std::printf("heading change %.1f deg; upright %s; forward %s\n", m.heading_change_deg,
-              m.upright ? "yes" : "no", m.forward ? "yes" : "no");
-  if (on_ground && m.has_gait) {
-    std::printf("duty factor   lf %.3f  rf %.3f  lh %.3f  rh %.3f\n", m.duty_factor[0], m.duty_factor[1],
-                m.duty_factor[2], m.duty_factor[3]);
-    std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
-                m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
-    if (std::isfinite(m.body_contact_fraction[0]))
-      std::printf("body on ground head %.3f  neck %.3f  trunk %.3f (share of the window)\n", m.body_contact_fraction[0],
-                  m.body_contact_fraction[1], m.body_contact_fraction[2]);
-  }
-  std::printf("muscle work %.4g J; cost of transport %.4g\n", m.muscle_work_J, m.cost_of_transport);
+  PrintMetricsText(m, on_ground);
 }
 
 int Run(int argc, char** argv) {

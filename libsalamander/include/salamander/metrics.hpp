@@ -3,6 +3,7 @@
 /// and the tests. Computed from a vector of Sample only (no Simbody). Definitions: docs/metrics.md.
 #include <array>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,9 @@ inline constexpr double kUprightMinDorsalZ = 0.70710678118654752440;
 inline constexpr double kForwardMinSpeedBl = 0.1;
 /// Tolerance on time comparisons (window edges, cycle boundaries), s.
 inline constexpr double kMetricsTimeEps = 1e-9;
-/// Horizontal displacements shorter than this have no direction (heading), m.
-inline constexpr double kMetricsMinDisplacement = 1e-9;
+/// The ground contact's friction transition velocity v_t of the shipped model, m/s
+/// (config/model/salamander.yaml): the default of MetricsOptions::creep_speed_m_s.
+inline constexpr double kMetricsDefaultCreepSpeed = 0.01;
 /// Below this distance the cost of transport is undefined (NaN), m.
 inline constexpr double kMetricsMinDistance = 1e-6;
 /// ComputeMetrics refuses samples spanning more cycles than this (a corrupt time or frequency).
@@ -33,6 +35,10 @@ struct MetricsOptions {
   double gravity_m_s2 = 9.81;       ///< |g| for the cost of transport, m/s^2
   double stimulation_end_s = -1;    ///< > 0 (turning trials): heading is taken over the last full
                                     ///< cycle ending at or before this time
+  /// The friction transition velocity v_t of the ground contact, m/s (>= 0). Below it a loaded
+  /// foot creeps instead of sticking, so a displacement shorter than v_t times its interval could
+  /// be creep: it has no direction, and the heading is undefined (docs/metrics.md).
+  double creep_speed_m_s = kMetricsDefaultCreepSpeed;
 };
 
 /// The metrics of one trial. Doubles that cannot be defined are NaN.
@@ -66,6 +72,13 @@ struct Metrics {
   double muscle_work_J = 0;    ///< muscle work over the whole trial (last - first cumulative), J
   double cost_of_transport = kNaN;  ///< muscle_work_J / (m g distance_m), dimensionless
   int num_cycles = 0;          ///< full cycles in the window; 0 when the window fell back
+  /// Why each metric that is NaN (null in the JSON) could not be measured, by its JSON key
+  /// ("speed_m_s", "duty_factor"; "stance_s.lf" for one limb's value): the condition that
+  /// failed and its numbers, e.g. "window 1.00–1.00 s is empty: ...".
+  std::map<std::string, std::string> undefined;
+  /// The JSON keys that are null because they do not apply (in water: the gait and the
+  /// ground-contact metrics), in JSON order. A key is in `undefined` or here, never in both.
+  std::vector<std::string> not_applicable;
 };
 
 /// Names of Metrics::body_contact_fraction's parts, in order.
@@ -79,9 +92,16 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
 
 /// The stable JSON summary of a trial (keys in docs/metrics.md). Doubles are written with %.17g,
 /// non-finite numbers as null; in water (has_gait false) the gait keys (duty_factor,
-/// support_fraction, stance_s, swing_s and the per-phase lists) are null.
+/// support_fraction, stance_s, swing_s and the per-phase lists) are null. Ends with
+/// "undefined" (m.undefined; a metric that is null without a recorded reason gets one saying
+/// so) and "not_applicable" (m.not_applicable).
 /// The result is bit-identical for identical input and has no trailing newline.
 std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string& status,
                           double real_time_factor);
+
+/// One metric for a text summary: `value` printed with `format` (a printf format of one double,
+/// e.g. "%.1f deg"), or, when it is not finite, "undefined (<reason>)" with the reason recorded
+/// for `key` (or for its metric: "stance_s" for "stance_s.lf"), or "not applicable (in water)".
+std::string MetricText(const Metrics& m, const std::string& key, double value, const char* format);
 
 }  // namespace salamander

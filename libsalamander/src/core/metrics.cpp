@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -65,6 +66,9 @@ void Validate(const std::vector<Sample>& samples, const MetricsOptions& o) {
       !std::isfinite(o.gravity_m_s2)) {
     throw std::invalid_argument("ComputeMetrics: total_mass_kg and gravity_m_s2 must be > 0");
   }
+  if (!(o.creep_speed_m_s >= 0) || !std::isfinite(o.creep_speed_m_s)) {
+    throw std::invalid_argument("ComputeMetrics: creep_speed_m_s must be finite and >= 0");
+  }
 }
 
 /// Whether every trunk segment of a sample has its dorsal axis within 45 deg of vertical.
@@ -87,18 +91,40 @@ bool TrunkUpright(const Sample& s, size_t index) {
   return true;
 }
 
+/// printf into a std::string (the reasons of undefined metrics).
+std::string Format(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string Format(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
+}
+
+/// Whether a displacement (dx, dy) over `interval_s` has a direction: it is longer than contact
+/// creep at v_t could make it over that time (and not zero).
+bool HasDirection(double dx, double dy, double interval_s, double creep_speed) {
+  const double d = std::hypot(dx, dy);
+  return d > 0 && !(d < creep_speed * interval_s);
+}
+
 /// Unwrapped direction (rad) of the horizontal COM displacement over the last full cycle ending
-/// at t_end, walking cycles [t_end-(j+1)T, t_end-jT] back to the first one in the trial.
-double HeadingRad(const std::vector<Sample>& s, double t_end, double period) {
+/// at t_end, walking cycles [t_end-(j+1)T, t_end-jT] back to the first one in the trial. NaN,
+/// with *why set, when the last cycle has no direction (HasDirection). `stimulated`: t_end is
+/// the end of stimulation (for the reason's wording).
+double HeadingRad(const std::vector<Sample>& s, double t_end, double period, double creep_speed,
+                  bool stimulated, std::string* why) {
   const double t0 = s.front().time_s;
   // Number of full cycles that fit between the first sample and t_end.
   const long cycles = static_cast<long>(std::floor((t_end - t0) / period + kMetricsTimeEps));
-  std::vector<double> dirs;  // chronological; NaN for cycles without displacement
+  std::vector<double> dirs;  // chronological; NaN for cycles without a direction
+  const Sample* last_a = &s.front();
+  const Sample* last_b = &s[IndexAt(s, t_end)];
   if (cycles < 1) {
-    const Sample& a = s.front();
-    const Sample& b = s[IndexAt(s, t_end)];
-    const double dx = Dx(a, b), dy = Dy(a, b);
-    dirs.push_back(std::hypot(dx, dy) < kMetricsMinDisplacement ? kNaN : std::atan2(dy, dx));
+    const double dx = Dx(*last_a, *last_b), dy = Dy(*last_a, *last_b);
+    const double interval = last_b->time_s - last_a->time_s;
+    dirs.push_back(HasDirection(dx, dy, interval, creep_speed) ? std::atan2(dy, dx) : kNaN);
   } else {
     dirs.reserve(static_cast<size_t>(cycles));
     for (long j = cycles - 1; j >= 0; --j) {
@@ -106,10 +132,32 @@ double HeadingRad(const std::vector<Sample>& s, double t_end, double period) {
       const Sample& a = s[IndexAt(s, b_t - period)];
       const Sample& b = s[IndexAt(s, b_t)];
       const double dx = Dx(a, b), dy = Dy(a, b);
-      dirs.push_back(std::hypot(dx, dy) < kMetricsMinDisplacement ? kNaN : std::atan2(dy, dx));
+      dirs.push_back(HasDirection(dx, dy, b.time_s - a.time_s, creep_speed) ? std::atan2(dy, dx) : kNaN);
+      last_a = &a;
+      last_b = &b;
     }
   }
-  if (std::isnan(dirs.back())) return kNaN;  // no locomotion over the last cycle
+  if (std::isnan(dirs.back())) {  // no locomotion over the last cycle
+    const double interval = last_b->time_s - last_a->time_s;
+    const double d = std::hypot(Dx(*last_a, *last_b), Dy(*last_a, *last_b));
+    const std::string over =
+        cycles < 1 ? Format("over %.2f–%.2f s (no full cycle of %g s before %.2f s)", last_a->time_s,
+                            last_b->time_s, period, t_end)
+                   : Format("over the last cycle%s (%.2f–%.2f s)", stimulated ? " before the end of stimulation" : "",
+                            last_a->time_s, last_b->time_s);
+    if (!(interval > 0)) {
+      *why = Format("one sample (t = %.2f s): no displacement to take a direction from", last_b->time_s);
+    } else if (!std::isfinite(d)) {
+      *why = "the COM displacement " + over + " is not finite";
+    } else if (d == 0) {
+      *why = "no COM displacement " + over;
+    } else {
+      *why = Format("moved %.3g mm %s, less than the %.3g mm that contact creep at the friction transition "
+                    "velocity v_t = %g m/s covers in %.2f s",
+                    d * 1e3, over.c_str(), creep_speed * interval * 1e3, creep_speed, interval);
+    }
+    return kNaN;
+  }
   // The branch (multiple of 360 deg) is the one nearest the body's own heading at t_end, which
   // the simulator unwraps every control step: a body that turned 270 deg left reports +270.
   // (Unwrapping the travel directions cycle by cycle went wrong when early cycles barely moved
@@ -126,6 +174,46 @@ double HeadingRad(const std::vector<Sample>& s, double t_end, double period) {
   return body + std::remainder(dirs.back() - body, 2 * kPi);
 }
 
+/// The gait and ground-contact keys of the JSON, which do not apply in water.
+const std::vector<std::string>& GaitKeys() {
+  static const std::vector<std::string> keys = {
+      "duty_factor",       "support_fraction",  "stance_s",        "swing_s",
+      "stance_durations_s", "swing_durations_s", "stance_starts_s", "swing_starts_s",
+      "body_contact_fraction"};
+  return keys;
+}
+
+/// Every metric of m that is NaN but neither has a reason nor is not applicable gets one saying
+/// so, so that a null in the JSON is never unexplained (a Metrics filled by hand, a non-finite
+/// value in the samples).
+void ExplainTheRest(Metrics& m) {
+  const auto na = [&](const std::string& key) {
+    return std::find(m.not_applicable.begin(), m.not_applicable.end(), key) != m.not_applicable.end();
+  };
+  const auto explain = [&](const std::string& key, double v) {
+    if (std::isfinite(v) || m.undefined.count(key) || na(key)) return;
+    const std::string metric = key.substr(0, key.find('.'));
+    if (metric != key && (m.undefined.count(metric) || na(metric))) return;
+    m.undefined[key] = "not finite (a sample holds a non-finite value, or no reason was recorded)";
+  };
+  explain("distance_m", m.distance_m);
+  explain("speed_m_s", m.speed_m_s);
+  explain("speed_bl_s", m.speed_bl_s);
+  explain("heading_change_deg", m.heading_change_deg);
+  explain("muscle_work_J", m.muscle_work_J);
+  explain("cost_of_transport", m.cost_of_transport);
+  if (!m.has_gait) return;
+  for (int k = 0; k < kNumLimbs; ++k) {
+    const std::string limb = std::string(".") + kLimbNames[k];
+    explain("duty_factor" + limb, m.duty_factor[k]);
+    explain("stance_s" + limb, m.stance_s[k]);
+    explain("swing_s" + limb, m.swing_s[k]);
+  }
+  for (int n = 0; n <= 4; ++n) explain("support_fraction." + std::to_string(n), m.support_fraction[n]);
+  // body_contact_fraction is null as a whole (its first part decides, as in the JSON).
+  explain("body_contact_fraction", m.body_contact_fraction[0]);
+}
+
 }  // namespace
 
 Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions& options) {
@@ -138,7 +226,8 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
   const double period = options.cycle_period_s > 0 ? options.cycle_period_s : 1.0;
 
   // Window: whole cycles from max(1 s, 2 T) to the last complete cycle.
-  double ws = std::max(1.0, 2.0 * period);
+  const double ws_rule = std::max(1.0, 2.0 * period);
+  double ws = ws_rule;
   double we = ws;
   const double n_real = std::floor((t_last - ws) / period + 1e-9);
   if (n_real >= 1) {
@@ -155,6 +244,19 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
   }
   m.window_start_s = ws;
   m.window_end_s = we;
+  // What the cycle metrics say when the window holds nothing to measure: the window, and the
+  // rule and numbers that put it there.
+  const std::string rule =
+      options.cycle_period_s > 0
+          ? Format("max(1 s, 2 cycles of %g s) = %.2f s", period, ws_rule)
+          : Format("max(1 s, 2 cycles of 1 s (period unknown)) = %.2f s", ws_rule);
+  std::string empty_window;
+  if (samples.size() == 1) {
+    empty_window = Format("one sample (t = %.2f s): no time to measure over", t_first);
+  } else if (!(we - ws > kMetricsTimeEps)) {
+    empty_window = Format("window %.2f–%.2f s is empty: the trial ends at %.2f s, where the window starts (%s)",
+                          ws, we, t_last, rule.c_str());
+  }
 
   // Trial-wide quantities.
   m.distance_m = std::hypot(Dx(first, last), Dy(first, last));
@@ -162,6 +264,10 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
   if (m.distance_m >= kMetricsMinDistance) {
     m.cost_of_transport =
         m.muscle_work_J / (options.total_mass_kg * options.gravity_m_s2 * m.distance_m);
+  } else if (std::isfinite(m.distance_m)) {
+    m.undefined["cost_of_transport"] =
+        Format("the trial moved %.3g mm in all, less than %g mm: no distance to divide the muscle work by",
+               m.distance_m * 1e3, kMetricsMinDistance * 1e3);
   }
 
   // Speed and forward: displacement between the window's start and end samples.
@@ -174,12 +280,25 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
     m.speed_m_s = std::hypot(Dx(a, b), Dy(a, b)) / span;
     m.speed_bl_s = m.speed_m_s / options.body_length_m;
     m.forward = Dx(a, b) / span >= kForwardMinSpeedBl * options.body_length_m;
+  } else {
+    const std::string why =
+        !empty_window.empty()
+            ? empty_window
+            : Format("the window %.2f–%.2f s starts and ends at the same sample (t = %.2f s): the samples "
+                     "are farther apart than the window is long",
+                     ws, we, samples[i_start].time_s);
+    m.undefined["speed_m_s"] = why;
+    m.undefined["speed_bl_s"] = why;
   }
 
   // Heading: direction of locomotion over the last full cycle (before stimulation end if set).
   double t_e = t_last;
   if (options.stimulation_end_s > 0) t_e = std::min(options.stimulation_end_s, t_last);
-  m.heading_change_deg = HeadingRad(samples, t_e, period) * 180.0 / kPi;
+  std::string heading_why;
+  m.heading_change_deg = HeadingRad(samples, t_e, period, options.creep_speed_m_s,
+                                    options.stimulation_end_s > 0 && t_e < t_last, &heading_why) *
+                         180.0 / kPi;
+  if (!heading_why.empty()) m.undefined["heading_change_deg"] = heading_why;
 
   // Upright.
   for (size_t i = 0; i < samples.size(); ++i) {
@@ -189,6 +308,7 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
 
   // Gait: samples in [ws, we) (edges within kMetricsTimeEps).
   m.has_gait = options.on_ground;
+  if (!m.has_gait) m.not_applicable = GaitKeys();  // in water: no ground, no feet down
   if (m.has_gait) {
     const size_t b = IndexAt(samples, ws);
     size_t e = b;  // one past the last window sample
@@ -224,6 +344,9 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
       }
       if (recorded)
         for (size_t p = 0; p < 3; ++p) m.body_contact_fraction[p] = static_cast<double>(touching[p]) / c;
+      else
+        m.undefined["body_contact_fraction"] =
+            "the samples hold no body contact (body_touching: a log written before 0.2)";
       for (int n = 0; n <= 4; ++n) m.support_fraction[n] = static_cast<double>(support[n]) / c;
 
       // Stance/swing: runs that neither contain the first nor the last window sample (the
@@ -248,9 +371,34 @@ Metrics ComputeMetrics(const std::vector<Sample>& samples, const MetricsOptions&
         };
         m.stance_s[k] = mean(m.stance_durations_s[k]);
         m.swing_s[k] = mean(m.swing_durations_s[k]);
+        // Why a mean is missing: the foot never changed state in the window, or no phase of
+        // that kind both began and ended inside it.
+        int changes = 0;
+        for (size_t i = b + 1; i < e; ++i)
+          if ((samples[i].foot_down[k] != 0) != (samples[i - 1].foot_down[k] != 0)) ++changes;
+        for (int phase = 0; phase < 2; ++phase) {
+          if (std::isfinite(phase == 0 ? m.stance_s[k] : m.swing_s[k])) continue;
+          const char* kind = phase == 0 ? "stance" : "swing";
+          const std::string key = std::string(kind) + "_s." + kLimbNames[k];
+          if (changes == 0) {
+            m.undefined[key] = Format("%s was %s throughout the window %.2f–%.2f s: no complete %s phase",
+                                      kLimbNames[k], samples[b].foot_down[k] ? "down" : "up", ws, we, kind);
+          } else {
+            m.undefined[key] = Format("no %s phase of %s both began and ended inside the window %.2f–%.2f s "
+                                      "(the foot changed state %d time%s)",
+                                      kind, kLimbNames[k], ws, we, changes, changes == 1 ? "" : "s");
+          }
+        }
       }
+    } else {
+      // No sample in the window: none of the gait metrics can be measured.
+      const std::string why =
+          !empty_window.empty() ? empty_window : Format("no sample in the window [%.2f, %.2f) s", ws, we);
+      for (const char* key : {"duty_factor", "support_fraction", "stance_s", "swing_s", "body_contact_fraction"})
+        m.undefined[key] = why;
     }
   }
+  ExplainTheRest(m);
   return m;
 }
 
@@ -401,8 +549,45 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
   AppendNumber(out, m.window_start_s);
   Key(out, "window_end_s");
   AppendNumber(out, m.window_end_s);
+  // Why each null metric could not be measured, and which nulls do not apply (docs/metrics.md).
+  Metrics explained = m;
+  ExplainTheRest(explained);
+  Key(out, "undefined");
+  out += '{';
+  bool first = true;
+  for (const auto& [key, why] : explained.undefined) {
+    if (!first) out += ", ";
+    first = false;
+    AppendString(out, key);
+    out += ": ";
+    AppendString(out, why);
+  }
+  out += '}';
+  Key(out, "not_applicable");
+  out += '[';
+  for (size_t i = 0; i < m.not_applicable.size(); ++i) {
+    if (i) out += ", ";
+    AppendString(out, m.not_applicable[i]);
+  }
+  out += ']';
   out += "\n}";
   return out;
+}
+
+std::string MetricText(const Metrics& m, const std::string& key, double value, const char* format) {
+  if (std::isfinite(value)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, value);
+    return buf;
+  }
+  const std::string metric = key.substr(0, key.find('.'));
+  for (const std::string& k : {key, metric}) {
+    const auto it = m.undefined.find(k);
+    if (it != m.undefined.end()) return "undefined (" + it->second + ")";
+    if (std::find(m.not_applicable.begin(), m.not_applicable.end(), k) != m.not_applicable.end())
+      return "not applicable (in water)";
+  }
+  return "undefined (not finite)";
 }
 
 }  // namespace salamander

@@ -55,6 +55,8 @@ MetricsOptions TrialMetricsOptionsForPeriod(const TrialConfig& c, const ModelPar
   for (const auto& seg : model.segments) o.body_length_m += seg.length_m;
   o.total_mass_kg = model.total_mass_kg();
   o.stimulation_end_s = c.stimulation_end_s;
+  // The heading's minimum displacement is creep at the model's own v_t (docs/metrics.md).
+  if (model.transition_velocity > 0) o.creep_speed_m_s = model.transition_velocity;
   return o;
 }
 
