@@ -373,9 +373,16 @@ void ExpectStableKeys(const Json& j) {
   ASSERT_EQ(j.type, Json::kObject);
   EXPECT_EQ(j["status"].type, Json::kString);
   EXPECT_EQ(j["status"].str, "ok");
-  for (const char* k : {"sim_time_s", "distance_m", "speed_m_s", "heading_change_deg",
-                        "cost_of_transport", "real_time_factor"})
+  for (const char* k : {"sim_time_s", "distance_m", "speed_m_s", "cost_of_transport", "real_time_factor"})
     EXPECT_EQ(j[k].type, Json::kNumber) << k;
+  // Standing hardly moves: no direction of locomotion, and the summary says why.
+  EXPECT_EQ(j["heading_change_deg"].type, Json::kNull);
+  ASSERT_EQ(j["undefined"].type, Json::kObject);
+  EXPECT_EQ(j["undefined"]["heading_change_deg"].type, Json::kString);
+  EXPECT_CONTAINS(j["undefined"]["heading_change_deg"].str, "contact creep at the friction transition velocity");
+  EXPECT_FALSE(j["undefined"].Has("speed_m_s"));
+  ASSERT_EQ(j["not_applicable"].type, Json::kArray);
+  EXPECT_TRUE(j["not_applicable"].arr.empty());
   EXPECT_NEAR(j["sim_time_s"].num, 0.3, 1e-12);
   EXPECT_GT(j["real_time_factor"].num, 0);
   EXPECT_EQ(j["upright"].type, Json::kBool);
@@ -419,6 +426,42 @@ TEST(SimCli, SummaryJsonStableKeysDeterministicSeedsDiffer) {
   EXPECT_EQ(WithoutRealTimeFactor(ReadText(a)), WithoutRealTimeFactor(ReadText(b)));
   EXPECT_NE(WithoutRealTimeFactor(ReadText(a)), WithoutRealTimeFactor(ReadText(c)));
   EXPECT_NE(ja["distance_m"].num, jc["distance_m"].num);
+}
+
+// A 1 s walk ends where its cycle window starts (max(1 s, 2 cycles of 0.5 s)): speed and the gait
+// metrics cannot be measured. The summary keeps them null, says why in "undefined" with the
+// numbers, stays strict JSON (checked by Python's json, which refuses NaN here), and the text
+// summary prints the reasons instead of nan.
+TEST(SimCli, SummarySaysWhyMetricsAreUndefined) {
+  const std::string f = WorkFile("walking_1s.json");
+  const RunResult r = Sim("--config walking --duration 1 --summary-json " + Quote(f));
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::string why = "window 1.00–1.00 s is empty: the trial ends at 1.00 s, where the window starts "
+                          "(max(1 s, 2 cycles of 0.5 s) = 1.00 s)";
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_CONTAINS(r.out, "speed undefined (" + why + ")");
+  EXPECT_CONTAINS(r.out, "duty factor   undefined (" + why + ")");
+  const std::string check =
+      "/usr/bin/env python3 -c '\n"
+      "import json, sys\n"
+      "def refuse(c): sys.exit(\"not strict JSON: \" + c)\n"
+      "d = json.load(open(sys.argv[1], encoding=\"utf-8\"), parse_constant=refuse)\n"
+      "u = d[\"undefined\"]\n"
+      "assert d[\"speed_m_s\"] is None and isinstance(u[\"speed_m_s\"], str), u\n"
+      "assert d[\"duty_factor\"] == {\"lf\": None, \"rf\": None, \"lh\": None, \"rh\": None}, d[\"duty_factor\"]\n"
+      "assert d[\"not_applicable\"] == [], d[\"not_applicable\"]\n"
+      "for k, v in d.items():\n"
+      "    if v is None: assert k in u, k\n"
+      "print(u[\"speed_m_s\"])\n"
+      "' " + Quote(f) + " 2>&1";
+  std::string out;
+  FILE* p = popen(check.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  const int status = pclose(p);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out << "\n" << ReadText(f);
+  EXPECT_EQ(out, why + "\n") << ReadText(f);
 }
 
 // --- snapshot and resume ----------------------------------------------------------------------
@@ -557,6 +600,7 @@ TEST(SnapshotResume, MatchesUninterruptedRun) {
   EXPECT_NEAR(a["speed_m_s"].num, b["speed_m_s"].num, 2 * tol.position_m / 0.6);
   const double heading_tol_deg =
       180 / M_PI * std::atan2(2 * tol.position_m, std::max(1e-9, a["distance_m"].num - 2 * tol.position_m));
+  EXPECT_EQ(a["heading_change_deg"].type, b["heading_change_deg"].type);  // null when standing
   EXPECT_NEAR(a["heading_change_deg"].num, b["heading_change_deg"].num, heading_tol_deg);
   EXPECT_NEAR(a["cost_of_transport"].num, b["cost_of_transport"].num,
               tol.relative * std::abs(a["cost_of_transport"].num) +
