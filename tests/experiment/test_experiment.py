@@ -27,7 +27,7 @@ MODE:
                      (tests/broken_plugins): it stands, and the trotting trial's step never returns
                      from 0.1 s on. Expected: exit 0 after about the timeout; the walking trial ok
                      but its duty factor, speed and feet-down fractions reported missing with the
-                     reason "no complete cycle in the window" (the issue's TypeError); the trotting
+                     summary's reason "window 1.00–1.00 s is empty: ..." (the issue's TypeError); the trotting
                      trial status timed_out in results.json (row and trial_problems) and report.md;
                      the simulator the wrapper started is gone (the process group was killed); a
                      stale "interrupted" results.json from an earlier run is replaced.
@@ -344,7 +344,9 @@ wait $!
     walk = g.get("walking", {}).get("trials", [{}])[0]
     trot = g.get("trotting", {}).get("trials", [{}])[0]
     check(walk.get("status") == "ok", "the walking trial finished ok (%s)" % walk.get("status"))
-    why = "no complete cycle in the window (the window starts at 1 s; the trial ends at 1 s)"
+    # The summary's own reason (its "undefined" object, docs/metrics.md), with the window's numbers.
+    why = ("window 1.00–1.00 s is empty: the trial ends at 1.00 s, where the window starts "
+           "(max(1 s, 2 cycles of 0.5 s) = 1.00 s)")
     check(walk.get("duty_factor") is None and walk.get("missing", {}).get("duty_factor") == why
           and walk["missing"].get("speed_m_s") == why and walk["missing"].get("support_fraction") == why,
           "the walking row names its missing metrics and why: %s" % walk.get("missing"))
