@@ -12,6 +12,8 @@
 #   experiment_bad_input          unknown NAME, --jobs 0, bad --duration, unwritable --out: exit 1
 #   experiment_write_back         write_back() on a copy; nothing written by default or with
 #                                 --no-write-back (a no-op), the copy written with --write-back
+#   experiment_cut_short          swim_turn --quick (3 s of a 4 s stimulation): the turn claim is
+#                                 not measured with its reason; speed and status still judged
 #   experiment_timeout            a trial stuck in the step_hangs plugin is killed at --trial-timeout
 #                                 and recorded as timed_out; the batch goes on; a trial with no
 #                                 complete cycle reports its missing metrics (1 s trials)
@@ -19,7 +21,7 @@ separate_arguments(_sal_exp_py UNIX_COMMAND "${SALAMANDER_PLOT_PYTHON}")
 set(_sal_exp_test ${CMAKE_CURRENT_SOURCE_DIR}/experiment/test_experiment.py)
 set(_sal_exp_tool ${CMAKE_BINARY_DIR}/tools/salamander-experiment)
 set(_sal_exp_work ${CMAKE_CURRENT_BINARY_DIR}/experiment_out)
-foreach(_mode jobs_equal_serial signals bad_input write_back timeout)
+foreach(_mode jobs_equal_serial signals bad_input write_back timeout cut_short)
   add_test(NAME experiment_${_mode}
     COMMAND ${_sal_exp_py} ${_sal_exp_test} ${_mode} --tool ${_sal_exp_tool}
             --config-dir ${PROJECT_SOURCE_DIR}/config --work ${_sal_exp_work}/${_mode}

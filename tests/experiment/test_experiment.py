@@ -32,6 +32,12 @@ MODE:
                      the simulator the wrapper started is gone (the process group was killed); a
                      stale "interrupted" results.json from an earlier run is replaced.
 
+  cut_short          `swim_turn --quick` runs 3 s of the swimming-turn trial, whose stimulation ends
+                     at 4 s: the turn claim is not measured (holds null) with the reason "not
+                     measured: the run stops at 3 s, before the stimulation ends at 4 s", in
+                     results.json and report.md; the speed claim and the trial's status are
+                     still judged (issue 20 item 9).
+
 Runs pass --no-write-back (a no-op) or nothing, and write only below DIR: no test writes into
 config/trials/. Only processes started here are signalled, by pid.
 """
@@ -49,7 +55,7 @@ import sys
 import time
 
 ap = argparse.ArgumentParser()
-ap.add_argument("mode", choices=["jobs_equal_serial", "signals", "bad_input", "write_back", "timeout"])
+ap.add_argument("mode", choices=["jobs_equal_serial", "signals", "bad_input", "write_back", "timeout", "cut_short"])
 ap.add_argument("--tool", required=True)
 ap.add_argument("--config-dir", required=True)
 ap.add_argument("--work", required=True)
@@ -301,6 +307,27 @@ def write_back():
     check(calls == [False, False, True], "WRITE_BACK seen by the experiment: %s" % calls)
 
 
+def cut_short():
+    d = fresh(A.work)
+    os.makedirs(d)
+    p = run(["swim_turn", "--quick", "--jobs", "1", "--no-write-back", "--out", d], timeout=300)
+    check(p.returncode == 0, "exit 0 (got %d): %s" % (p.returncode, p.stderr[-500:]))
+    res_path, rep_path = os.path.join(d, "results.json"), os.path.join(d, "report.md")
+    if not check(os.path.exists(res_path) and os.path.exists(rep_path), "results.json and report.md written"):
+        return
+    st = load(res_path).get("swim_turn", {})
+    why = "not measured: the run stops at 3 s, before the stimulation ends at 4 s"
+    claims = {c["claim"]: c for c in st.get("checks", [])}
+    turn, speed = claims.get("turns at least 30°", {}), claims.get("swimming turn at 0.25–1 m/s", {})
+    check(turn.get("holds", "absent") is None and turn.get("detail") == why,
+          "the turn claim is not measured, with the reason: %s" % turn)
+    check(isinstance(speed.get("holds"), bool), "the speed claim is still judged: %s" % speed)
+    check(st.get("status") == "ok" and st.get("cut_short") == why, "status judged, cut_short recorded: %s / %s"
+          % (st.get("status"), st.get("cut_short")))
+    text = open(rep_path).read()
+    check("| turns at least 30° | not measured | %s |" % why in text, "report.md gives the reason in the claims table")
+
+
 def timeout():
     w = fresh(A.work)
     os.makedirs(w)
@@ -379,6 +406,6 @@ wait $!
 
 
 {"jobs_equal_serial": jobs_equal_serial, "signals": signals, "bad_input": bad_input,
- "write_back": write_back, "timeout": timeout}[A.mode]()
+ "write_back": write_back, "timeout": timeout, "cut_short": cut_short}[A.mode]()
 print("%d failure(s)" % len(failures))
 sys.exit(1 if failures else 0)
