@@ -122,12 +122,35 @@ TEST(ConfigNode, GetDoubleDefaultIsWrittenIntoDump) {
   EXPECT_DOUBLE_EQ(t.GetDouble("speed_m_s", 7.0), 0.25);
 }
 
+// One suggestion helper for every name a user types (issue 20 item 1).
+TEST(DidYouMean, SuggestsTheCloseNamesOnly) {
+  using salamander::ClosestNames;
+  using salamander::DidYouMean;
+  const std::vector<std::string> params = {"gait", "frequency_Hz", "onset_s", "axial_amplitude", "tail_amplitude"};
+  EXPECT_EQ(DidYouMean("frequncy_Hz", params), " (did you mean 'frequency_Hz'?)");
+  EXPECT_EQ(DidYouMean("FREQUENCY_hz", params), " (did you mean 'frequency_Hz'?)");  // case ignored
+  EXPECT_EQ(DidYouMean("cgp", {"cpg", "prescribed", "tonic"}), " (did you mean 'cpg'?)");  // a transposition
+  EXPECT_EQ(DidYouMean("--sumary-json", {"--summary-json", "--timing-json", "--seed"}),
+            " (did you mean '--summary-json'?)");
+  // Nothing close: no suggestion (the caller keeps the known list); a one-letter name is never
+  // "close" by replacing its only letter.
+  EXPECT_EQ(DidYouMean("stiffness", params), "");
+  EXPECT_EQ(DidYouMean("w", {"x", "y"}), "");
+  EXPECT_EQ(DidYouMean("gait", params), "");  // the name itself is not a suggestion
+  // The nearest first, at most three, joined with "or".
+  EXPECT_EQ(ClosestNames("amp", {"amp1", "amp2", "amp3", "amp4", "ampere"}),
+            (std::vector<std::string>{"amp1", "amp2", "amp3"}));
+  EXPECT_EQ(DidYouMean("tail_amplitud", {"tail_amplitude", "tail_amplitudes"}),
+            " (did you mean 'tail_amplitude' or 'tail_amplitudes'?)");
+}
+
 TEST(ConfigNode, CheckKeysListsTheKnownKeys) {
   ConfigNode r = ConfigNode::LoadString("alpha: 1\nbetta: 2\n", "keys.yaml");
   EXPECT_NO_THROW(r.CheckKeys({"alpha", "betta"}));
   ConfigError e = Catch([&] { r.CheckKeys({"alpha", "beta", "gamma"}); });
   EXPECT_STREQ(e.what(),
-               "keys.yaml:2: unknown key 'betta' at the top level; known keys: alpha, beta, gamma");
+               "keys.yaml:2: unknown key 'betta' at the top level (did you mean 'beta'?); known keys: alpha, beta, "
+               "gamma");
   ConfigNode n = ConfigNode::LoadString("outer:\n  x: 1\n  y: 2\n  w: 3\n", "nested.yaml");
   ConfigError f = Catch([&] { n["outer"].CheckKeys({"x", "y"}); });
   EXPECT_STREQ(f.what(), "nested.yaml:4: unknown key 'outer.w' in 'outer'; known keys: x, y");

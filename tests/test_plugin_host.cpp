@@ -138,7 +138,7 @@ TEST(PluginLoad, CreateFailsWithItsOwnMessage) {
 
 TEST(PluginLoad, UnknownNameListsTheKnownOnes) {
   const std::string msg = What<PluginError>([] { ResolvePlugin("cgp"); });
-  EXPECT_CONTAINS(msg, "unknown controller 'cgp'; known: cpg, prescribed, tonic");
+  EXPECT_CONTAINS(msg, "unknown controller 'cgp' (did you mean 'cpg'?); known: cpg, prescribed, tonic");
   // Broken test plugins are never known plugins.
   const std::vector<std::string> known = KnownPlugins();
   for (const char* name : {"cpg", "prescribed", "tonic"})
@@ -432,7 +432,7 @@ TEST(PluginSim, ThrowingTelemetryAndDestroyAreGuarded) {
 TEST(PluginSim, BadPluginsExit1) {
   RunResult r = Sim("--config standing --duration 0.1 --controller cgp");
   EXPECT_EQ(r.rc, 1) << r.out;
-  EXPECT_CONTAINS(r.out, "unknown controller 'cgp'; known: cpg, prescribed, tonic");
+  EXPECT_CONTAINS(r.out, "unknown controller 'cgp' (did you mean 'cpg'?); known: cpg, prescribed, tonic");
 
   r = Sim("--config standing --duration 0.1 --controller " + Quote(Broken("missing")));
   EXPECT_EQ(r.rc, 1) << r.out;

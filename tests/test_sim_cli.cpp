@@ -321,6 +321,30 @@ TEST(TrialFiles, MayNotOverrideModelValues) {
   EXPECT_CONTAINS(r.out, "--model FILE");
 }
 
+// Did-you-mean for a misspelt option, trial name, config key, plugin parameter, controller and
+// integrator (issue 20 item 1), the known list kept.
+TEST(SimCli, MisspeltNamesGetASuggestion) {
+  RunResult r = Sim("--config standing --sumary-json x.json");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "unknown option '--sumary-json' (did you mean '--summary-json'?)");
+  r = Sim("--config walkng");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "config 'walkng' not found (did you mean 'walking'?); trial configs: ");
+  r = Sim("--config standing --set simulation.acuracy=0.1");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "unknown key 'simulation.acuracy' in 'simulation' (did you mean 'accuracy'?); known keys: ");
+  r = Sim("--config walking --set controller.prescribed.frequncy_Hz=1");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "unknown parameter 'frequncy_Hz'");
+  EXPECT_CONTAINS(r.out, "(did you mean 'frequency_Hz'?); declared: ");
+  r = Sim("--config standing --controller cgp");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "unknown controller 'cgp' (did you mean 'cpg'?); known: ");
+  r = Sim("--config standing --set simulation.integrator=implicit_eulr");
+  EXPECT_EQ(r.rc, 1) << r.out;
+  EXPECT_CONTAINS(r.out, "unknown integrator 'implicit_eulr' (did you mean 'implicit_euler'?); known: ");
+}
+
 // --model-set (issue 20 item 7): a variant of the paper's model from the command line, labelled
 // by its hash and its number of changed values in the summary, the text and the log, and
 // analysed from the log with its own values.

@@ -335,7 +335,7 @@ TEST(SimConfigLookup, ListConfigsAndTheNotFoundErrorNameTheTrials) {
   EXPECT_CONTAINS(r.out, "(folders searched, in order: " SALAMANDER_SOURCE_DIR "/config");
   const RunResult bad = Sim("--config walkng --duration 0.1");
   EXPECT_EQ(bad.rc, 1) << bad.out;
-  EXPECT_CONTAINS(bad.out, "config 'walkng' not found; trial configs: cpg-swimming, cpg-transition, cpg-walking, "
+  EXPECT_CONTAINS(bad.out, "config 'walkng' not found (did you mean 'walking'?); trial configs: cpg-swimming, cpg-transition, cpg-walking, "
                            "standing, swimming, swimming-turn,");
   EXPECT_CONTAINS(bad.out, "(salamander-sim --list-configs)");
 }

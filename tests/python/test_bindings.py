@@ -161,7 +161,7 @@ def test_cpp_errors_arrive_as_python_exceptions_with_the_same_text():
     p = sim("--config", "walking", "--set", "trial.duration_s=-1")
     assert p.returncode == 1 and str(e.value) in p.stderr, (str(e.value), p.stderr)
     assert issubclass(salamander.ConfigError, ValueError)
-    with pytest.raises(salamander.PluginError, match="unknown controller 'cgp'; known: cpg, prescribed, tonic"):
+    with pytest.raises(salamander.PluginError, match=r"unknown controller 'cgp' \(did you mean 'cpg'\?\); known: cpg, prescribed, tonic"):
         salamander.Trial("standing", controller="cgp")
     with pytest.raises(RuntimeError, match="no-such-trial"):
         salamander.Trial("no-such-trial")

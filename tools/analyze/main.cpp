@@ -72,7 +72,10 @@ int Run(int argc, char** argv) {
       opt.model = value();
       opt.model_given = true;
     }
-    else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option '" + a + "' (see --help)");
+    else if (!a.empty() && a[0] == '-')
+      throw std::invalid_argument("unknown option '" + a + "'" +
+                                  salamander::DidYouMean(a, {"--help", "--version", "--json", "--prefix", "--model"}) +
+                                  " (see --help)");
     else logs.push_back(a);
   }
   if (logs.empty()) throw std::invalid_argument("no log given (see --help)");

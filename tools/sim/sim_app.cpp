@@ -129,6 +129,15 @@ struct Args {
   std::string describe_plugin;
 };
 
+// The options --help lists (each line's leading "  --name"), for suggestions.
+std::vector<std::string> HelpOptions(const char* help) {
+  std::vector<std::string> out;
+  std::istringstream in(help);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("  --", 0) == 0) out.push_back(line.substr(2, line.find(' ', 2) - 2));
+  return out;
+}
+
 [[noreturn]] void Usage(const std::string& msg) {
   throw std::invalid_argument(msg + " (see salamander-sim --help)");
 }
@@ -209,7 +218,7 @@ Args Parse(int argc, char** argv, bool* done) {
       a.plugin_timeout = ParseNumber(f, value());
       if (a.plugin_timeout < 0) Usage("--plugin-timeout: expected seconds >= 0 (0 = no limit)");
     } else if (f == "--quiet") a.quiet = true;
-    else Usage("unknown option '" + f + "'");
+    else Usage("unknown option '" + f + "'" + DidYouMean(f, HelpOptions(kHelp)));
   }
   if (a.snapshot_at >= 0 && a.snapshot.empty()) Usage("--snapshot-at needs --snapshot FILE");
   if (!a.snapshot.empty() && a.snapshot_at < 0) Usage("--snapshot needs --snapshot-at T");

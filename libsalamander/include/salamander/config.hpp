@@ -140,6 +140,15 @@ class ConfigNode {
 std::pair<std::string, std::string> ParseSetArgument(const std::string& arg,
                                                      const std::string& source = "--set");
 
+/// The names of `known` closest to `given` (a user's misspelling): edit distance, case
+/// ignored, at most max(1, |given| / 3) and less than |given|; the nearest first, at most `max`.
+/// One helper for every name a user types: options, config keys, plugin parameters, trial and
+/// integrator names.
+std::vector<std::string> ClosestNames(const std::string& given, const std::vector<std::string>& known,
+                                      size_t max = 3);
+/// " (did you mean 'a'?)", " (did you mean 'a' or 'b'?)", ... or "" when nothing is close.
+std::string DidYouMean(const std::string& given, const std::vector<std::string>& known);
+
 /// FNV-1a 64-bit hash of text, as 16 hex digits (config identity in trial records).
 std::string HashText(const std::string& text);
 

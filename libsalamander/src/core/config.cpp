@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -475,13 +476,62 @@ std::string ConfigNode::GetString(const std::string& key, const std::string& fal
   return fallback;
 }
 
+std::vector<std::string> ClosestNames(const std::string& given, const std::vector<std::string>& known, size_t max) {
+  auto lower = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  const std::string g = lower(given);
+  const size_t limit = std::max<size_t>(1, g.size() / 3);
+  std::vector<std::pair<size_t, std::string>> scored;
+  std::vector<size_t> prev2, prev, cur;
+  for (const std::string& name : known) {
+    if (name == given) continue;  // the name itself (a case-only difference is a suggestion)
+    const std::string k = lower(name);
+    // Edit distance with adjacent transpositions (optimal string alignment: "cgp" is one step
+    // from "cpg"), three rows.
+    prev2.assign(k.size() + 1, 0);
+    prev.resize(k.size() + 1);
+    cur.resize(k.size() + 1);
+    for (size_t j = 0; j <= k.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= g.size(); ++i) {
+      cur[0] = i;
+      for (size_t j = 1; j <= k.size(); ++j) {
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (g[i - 1] == k[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && g[i - 1] == k[j - 2] && g[i - 2] == k[j - 1]) cur[j] = std::min(cur[j], prev2[j - 2] + 1);
+      }
+      prev2 = prev;
+      std::swap(prev, cur);
+    }
+    const size_t d = prev[k.size()];
+    if (d <= limit && d < g.size()) scored.emplace_back(d, name);
+  }
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> out;
+  for (const auto& [d, name] : scored) {
+    if (out.size() == max) break;
+    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+  }
+  return out;
+}
+
+std::string DidYouMean(const std::string& given, const std::vector<std::string>& known) {
+  const std::vector<std::string> c = ClosestNames(given, known);
+  if (c.empty()) return "";
+  std::string s = " (did you mean ";
+  for (size_t i = 0; i < c.size(); ++i) s += (i == 0 ? "" : i + 1 == c.size() ? " or " : ", ") + ("'" + c[i] + "'");
+  return s + "?)";
+}
+
 void ConfigNode::CheckKeys(const std::vector<std::string>& allowed) const {
   if (!impl_->node.IsMap()) Fail("'" + impl_->path + "' must be a map");
   for (const std::string& k : Keys()) {
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       ConfigNode child = (*this)[k];
       std::string where = impl_->path.empty() ? "at the top level" : "in '" + impl_->path + "'";
-      child.Fail("unknown key '" + child.path() + "' " + where + "; known keys: " + Join(allowed));
+      child.Fail("unknown key '" + child.path() + "' " + where + DidYouMean(k, allowed) + "; known keys: " +
+                 Join(allowed));
     }
   }
 }

@@ -173,7 +173,9 @@ std::string ResolvePlugin(const std::string& spec, const std::string& base_dir, 
     }
     return found;
   }
-  throw PluginError("unknown controller '" + spec + "'; known: " + JoinSanitized(KnownPlugins()) +
+  const std::vector<std::string> known = KnownPlugins();
+  throw PluginError("unknown controller '" + spec + "'" + SanitizePluginText(DidYouMean(spec, known).c_str()) + "; known: " +
+                    JoinSanitized(known) +
                     " (searched: " + Join(tried, ":") +
                     "). A name is looked up only in these folders, never in the current directory: "
                     "write ./" + file + " for a file there");
@@ -506,7 +508,8 @@ PluginController::PluginController(const std::string& path, const ConfigNode* pa
     bool ok = false;
     for (const auto& d : declared) ok |= d == key;
     if (!ok)
-      section[key].Fail("unknown parameter '" + key + "' for " + who + "; declared: " + Join(declared));
+      section[key].Fail("unknown parameter '" + key + "' for " + who + DidYouMean(key, declared) +
+                        "; declared: " + Join(declared));
   }
   m.values.resize(t->num_params);
   m.texts.resize(t->num_params);

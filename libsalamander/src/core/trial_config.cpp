@@ -182,8 +182,8 @@ TrialConfig FromRoot(ConfigNode root, const std::string& file, const std::vector
   {
     const auto& known = IntegratorMethods();
     if (std::find(known.begin(), known.end(), c.sim.integrator.method) == known.end())
-      sim["integrator"].Fail("key 'simulation.integrator': unknown integrator '" + c.sim.integrator.method +
-                             "'; known: " + IntegratorMethodList());
+      sim["integrator"].Fail("key 'simulation.integrator': unknown integrator '" + c.sim.integrator.method + "'" +
+                             DidYouMean(c.sim.integrator.method, known) + "; known: " + IntegratorMethodList());
   }
   // Each integrator has its own keys; another's are errors, and only the chosen one's defaults
   // are written into the resolved config (so --print-config reads back in).
@@ -383,8 +383,13 @@ std::string FindConfigFile(const std::string& spec, std::string* note) {
   std::string t;
   for (const auto& x : tried) t += "\n  " + x;
   std::string known;
-  for (const auto& info : ListTrialConfigs()) known += (known.empty() ? "" : ", ") + info.name;
-  throw std::runtime_error("config '" + spec + "' not found; trial configs: " + (known.empty() ? "none" : known) +
+  std::vector<std::string> names;
+  for (const auto& info : ListTrialConfigs()) {
+    known += (known.empty() ? "" : ", ") + info.name;
+    names.push_back(info.name);
+  }
+  throw std::runtime_error("config '" + spec + "' not found" + DidYouMean(name, names) + "; trial configs: " +
+                           (known.empty() ? "none" : known) +
                            " (salamander-sim --list-configs); tried:" + t +
                            "\n(a name is looked up only in these folders; write a file in the current "
                            "directory as ./" + local + ")");
