@@ -12,4 +12,4 @@ add_test(NAME doc_blocks_unmarked_fails
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_blocks.py
           --root ${CMAKE_CURRENT_SOURCE_DIR}/docs/unmarked --build ${PROJECT_BINARY_DIR})
 set_tests_properties(doc_blocks_unmarked_fails PROPERTIES LABELS "docs"
-  PASS_REGULAR_EXPRESSION "FAIL README.md:3: a ```sh block without a mark.*1 failure")
+  PASS_REGULAR_EXPRESSION "FAIL README.md:3: a ```sh block without a mark.*FAIL README.md:9: a ```sh block without a mark.*2 failure")

@@ -24,6 +24,7 @@ import sys
 import tempfile
 import time
 
+FENCE = re.compile(r"^(\s*)(```|~~~)")
 MARK = re.compile(r"^<!--\s*(doc:\s*run|doc:\s*not run:\s*(?P<reason>.*\S)|readme-(?:example|plugin):.*\S)\s*-->\s*$")
 
 
@@ -32,15 +33,20 @@ def blocks(path):
     lines = open(path, encoding="utf-8").read().split("\n")
     out, i = [], 0
     while i < len(lines):
-        if lines[i].startswith("```"):
+        # A fence may be indented (a block inside a list item) and may be ``` or ~~~; it closes
+        # at the same indent and fence.
+        f = FENCE.match(lines[i])
+        if f:
+            indent, fence = f.group(1), f.group(2)
             j = i + 1
-            while j < len(lines) and not lines[j].startswith("```"):
+            while j < len(lines) and not lines[j].startswith(indent + fence):
                 j += 1
             k = i - 1
             while k >= 0 and not lines[k].strip():
                 k -= 1
             m = MARK.match(lines[k].strip()) if k >= 0 else None
-            out.append((i + 1, lines[i][3:].strip(), lines[i + 1:j], m))
+            body = [ln[len(indent):] if ln.startswith(indent) else ln for ln in lines[i + 1:j]]
+            out.append((i + 1, lines[i].strip()[3:].strip(), body, m))
             i = j + 1
         else:
             i += 1
@@ -102,6 +108,7 @@ def main():
             for ln in body:
                 if ln.lstrip().startswith("#"):
                     for word in ln.lstrip("# ").split():
+                        word = word.strip(",.;:()[]'\"")
                         if "/" in word and re.search(r"\.[A-Za-z0-9]+$", word) and not word.startswith(("http", "/")):
                             if not os.path.exists(os.path.join(d, word)):
                                 missing.append(word)
