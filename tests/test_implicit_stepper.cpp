@@ -325,24 +325,11 @@ namespace {
 // The multi-rate tick's own tree dynamics (step/tree_dynamics) against Simbody on the
 // salamander's tree in a random posture and velocity: poses, velocities, M, station
 // Jacobians, C - G (Simbody's residual with gravity the only force) and N u.
-TEST(TreeDynamics, EveryOutputEqualsSimbodys) {
-  const salamander::ModelParams model =
-      salamander::LoadModelFile(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
-  MultibodySystem system;
-  SimbodyMatterSubsystem matter(system);
-  GeneralForceSubsystem forces(system);
-  Force::Gravity gravity(forces, matter, -ZAxis, kG);
-  salamander::body::BodyTree body(model, matter);
-  State s = system.realizeTopology();
-  system.realizeModel(s);
-  body.BindIndices(s);
-  body.Place(system, s, 7, true, true);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> angle(-0.6, 0.6), rate(-3, 3);
-  for (int i = 0; i < s.getNQ(); ++i) s.updQ()[i] += angle(rng);
-  matter.normalizeQuaternions(s);
-  for (int i = 0; i < s.getNU(); ++i) s.updU()[i] = rate(rng);
-  system.realize(s, Stage::Dynamics);
+// Every output of TreeDynamics against Simbody's at `s` (realized to Dynamics; gravity kG down
+// the only force): poses, velocities, M, the Jacobians of `stations`, C - G and N u.
+void ExpectTreeDynamicsEqualsSimbodys(const MultibodySystem& system, const SimbodyMatterSubsystem& matter,
+                                      const State& s,
+                                      const std::vector<std::pair<MobilizedBodyIndex, Vec3>>& stations) {
   ASSERT_TRUE(salamander::step::TreeDynamics::Supports(matter));
   salamander::step::TreeDynamics dyn(matter, s);
   const int n = s.getNU(), nq = s.getNQ();
@@ -379,12 +366,12 @@ TEST(TreeDynamics, EveryOutputEqualsSimbodys) {
   EXPECT_LE(err, 1e-12 * scale);
 
   double jerr = 0;
-  for (const auto& c : body.contacts) {
-    const Vec3 p = matter.getMobilizedBody(c.body).findStationLocationInGround(s, c.shape.centre);
+  for (const auto& [station_body, station] : stations) {
+    const Vec3 p = matter.getMobilizedBody(station_body).findStationLocationInGround(s, station);
     std::vector<std::pair<int, Vec3>> cols;
-    dyn.StationJacobian(c.body, p, &cols);
+    dyn.StationJacobian(station_body, p, &cols);
     RowVector_<Vec3> JS;
-    matter.calcStationJacobian(s, c.body, c.shape.centre, JS);
+    matter.calcStationJacobian(s, station_body, station, JS);
     std::vector<Vec3> dense(n, Vec3(0));
     for (const auto& [j, v] : cols) dense[j] = v;
     for (int j = 0; j < n; ++j) jerr = std::max(jerr, (dense[j] - JS[j]).norm());
@@ -418,7 +405,64 @@ TEST(TreeDynamics, EveryOutputEqualsSimbodys) {
   double nerr = 0;
   for (int i = 0; i < nq; ++i) nerr = std::max(nerr, std::abs(qdot[i] - qdot_s[i]));
   std::printf("N u: max error %.3e\n", nerr);
-  EXPECT_LE(nerr, 1e-14);
+  EXPECT_LE(nerr, 1e-14);}
+
+TEST(TreeDynamics, EveryOutputEqualsSimbodys) {
+  const salamander::ModelParams model =
+      salamander::LoadModelFile(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  Force::Gravity gravity(forces, matter, -ZAxis, kG);
+  salamander::body::BodyTree body(model, matter);
+  State s = system.realizeTopology();
+  system.realizeModel(s);
+  body.BindIndices(s);
+  body.Place(system, s, 7, true, true);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-0.6, 0.6), rate(-3, 3);
+  for (int i = 0; i < s.getNQ(); ++i) s.updQ()[i] += angle(rng);
+  matter.normalizeQuaternions(s);
+  for (int i = 0; i < s.getNU(); ++i) s.updU()[i] = rate(rng);
+  system.realize(s, Stage::Dynamics);
+  std::vector<std::pair<MobilizedBodyIndex, Vec3>> stations;
+  for (const auto& c : body.contacts) stations.emplace_back(c.body, c.shape.centre);
+  ExpectTreeDynamicsEqualsSimbodys(system, matter, s, stations);
+}
+
+TEST(TreeDynamics, AFreeBodyUnderMovingParentsEqualsSimbodys) {
+  // A Free body two joints out (a spinning Pin, then a Universal), every frame offset and
+  // rotated, asymmetric inertias: the terms the salamander's ground-rooted Free never uses
+  // (the Free's Coriolis term 2 w_p x v_rel, a Universal's second axis moving with its body).
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter(system);
+  GeneralForceSubsystem forces(system);
+  Force::Gravity gravity(forces, matter, -ZAxis, kG);
+  auto brick = [](double m, const Vec3& com, const Vec3& half) {
+    return Body::Rigid(MassProperties(m, com, m * UnitInertia::brick(half).shiftFromCentroid(-com)));
+  };
+  const Transform tilt(Rotation(0.3, XAxis) * Rotation(-0.2, ZAxis), Vec3(0.01, -0.02, 0.03));
+  MobilizedBody::Pin a(matter.Ground(), tilt, brick(0.2, Vec3(0.01, 0.002, -0.003), Vec3(0.02, 0.01, 0.005)),
+                       Transform(Rotation(0.1, YAxis), Vec3(-0.01, 0, 0.004)));
+  MobilizedBody::Universal b(a, Transform(Rotation(0.4, ZAxis), Vec3(0.03, 0.01, 0)),
+                             brick(0.1, Vec3(-0.004, 0.01, 0.002), Vec3(0.01, 0.02, 0.004)),
+                             Transform(Rotation(-0.5, XAxis), Vec3(0, -0.01, 0.002)));
+  MobilizedBody::Free c(b, Transform(Rotation(0.7, YAxis), Vec3(0.02, 0.005, -0.01)),
+                        brick(0.05, Vec3(0.003, -0.002, 0.006), Vec3(0.006, 0.004, 0.01)),
+                        Transform(Rotation(0.2, ZAxis), Vec3(0.004, 0, -0.003)));
+  State s = system.realizeTopology();
+  system.realizeModel(s);
+  system.realize(s, Stage::Time);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-1.0, 1.0), rate(-8, 8);
+  for (int i = 0; i < s.getNQ(); ++i) s.updQ()[i] = angle(rng);
+  matter.normalizeQuaternions(s);
+  for (int i = 0; i < s.getNU(); ++i) s.updU()[i] = rate(rng);
+  system.realize(s, Stage::Dynamics);
+  ExpectTreeDynamicsEqualsSimbodys(system, matter, s,
+                                   {{a.getMobilizedBodyIndex(), Vec3(0.01, 0, 0)},
+                                    {b.getMobilizedBodyIndex(), Vec3(0, 0.02, -0.01)},
+                                    {c.getMobilizedBodyIndex(), Vec3(0.005, 0.005, 0.01)}});
 }
 
 }  // namespace

@@ -383,6 +383,25 @@ TEST(ModelSet, AVariantIsLabelledAndAnalysedWithItsOwnValues) {
   EXPECT_EQ(ja["model_variant"].num, 1);
   for (const char* k : {"distance_m", "speed_bl_s", "cost_of_transport"}) EXPECT_EQ(ja[k].num, jv[k].num) << k;
 
+  // A model/salamander.yaml of the user's (SALAMANDER_CONFIG_PATH is searched first for the
+  // name) is used, but it is not the reference: the paper's model is the project's own.
+  const std::string dir = std::string(SALAMANDER_TEST_WORK_DIR) + "/modelset_userdir",
+                    poser = WorkFile("modelset_poser.json");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/model");
+  std::string paper_text = ReadText(std::string(SALAMANDER_SOURCE_DIR) + "/config/model/salamander.yaml");
+  const size_t at = paper_text.find("foot_friction: 1.0");
+  ASSERT_NE(at, std::string::npos);
+  paper_text.replace(at, 18, "foot_friction: 0.5");
+  WriteText(dir + "/model/salamander.yaml", paper_text);
+  const std::string cmd = "env -u SALAMANDER_PLUGIN_PATH SALAMANDER_CONFIG_PATH=" + Quote(dir) + " " +
+                          Quote(SALAMANDER_SIM_EXE) + " --config walking --duration 0.05 --quiet --summary-json " +
+                          Quote(poser) + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const Json jposer = ParseJsonFile(poser);
+  EXPECT_EQ(jposer["model_variant"].num, 1);
+  EXPECT_EQ(jposer["model"].str, jv["model"].str);  // the same values as --model-set's variant
+
   // A misspelt key names the option and its argument; --print-config shows the variant.
   r = Sim("--config walking --model-set ground.foot_frction=0.5 --quiet");
   EXPECT_EQ(r.rc, 1) << r.out;

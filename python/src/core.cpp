@@ -261,8 +261,12 @@ class PyTrial {
   std::vector<std::string> joint_names() const { return Get().simulation().joint_names(); }
   std::vector<std::string> segment_names() const { return Get().simulation().segment_names(); }
   std::string config_path() const { return resolved_->config_path; }
-  std::string model_hash() const { return ModelHash(resolved_->model); }
-  std::vector<std::string> model_changes() const { return resolved_->model_changes; }
+  std::string model_hash() const { return resolved_->model_identity.hash; }
+  // None when the paper's model is not installed here (not compared).
+  py::object model_changes() const {
+    const ModelIdentity& id = resolved_->model_identity;
+    return id.compared ? py::cast(id.changes) : py::none();
+  }
   std::string config_text() const { return resolved_->config.root.Dump(); }
   std::string controller_name() const { return controller_->name(); }
   uint64_t seed() const { return resolved_->config.sim.seed; }
@@ -398,7 +402,8 @@ model_sets  "key=value" overrides of the model, as --model-set (model_hash and m
       .def_property_readonly("config_path", &PyTrial::config_path)
       .def_property_readonly("model_hash", &PyTrial::model_hash, "The hash of the model's values (ModelHash).")
       .def_property_readonly("model_changes", &PyTrial::model_changes,
-                             "The model keys that differ from the paper's model (empty: the paper's).")
+                             "The model values (ModelText names) that differ from the paper's model (empty: the "
+                             "paper's; None: the paper's model is not installed here).")
       .def_property_readonly("config_text", &PyTrial::config_text)
       .def_property_readonly("controller_name", &PyTrial::controller_name)
       .def_property_readonly("seed", &PyTrial::seed);

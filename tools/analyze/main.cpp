@@ -186,25 +186,8 @@ std::string AnalyzeOne(const std::string& log, const Options& opt) {
                 MetricText(m, "heading_change_deg", m.heading_change_deg, "%.1f deg").c_str());
   std::printf("upright %s; forward %s; cost of transport %s\n", m.upright ? "yes" : "no",
               m.forward ? "yes" : "no", MetricText(m, "cost_of_transport", m.cost_of_transport, "%.4g").c_str());
-  if (!m.has_gait)
-    std::printf("duty factor, feet down, stance and swing, body on ground: not applicable (in water)\n");
+  std::printf("%s", salamander::GaitLinesText(m).c_str());
   if (m.has_gait) {
-    if (std::isfinite(m.duty_factor[0]))
-      std::printf("duty factor   lf %.3f  rf %.3f  lh %.3f  rh %.3f\n", m.duty_factor[0], m.duty_factor[1],
-                  m.duty_factor[2], m.duty_factor[3]);
-    else
-      std::printf("duty factor   %s\n", MetricText(m, "duty_factor", m.duty_factor[0], "%.3f").c_str());
-    if (std::isfinite(m.support_fraction[0]))
-      std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
-                  m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
-    else
-      std::printf("feet down     %s\n", MetricText(m, "support_fraction", m.support_fraction[0], "%.3f").c_str());
-    if (std::isfinite(m.body_contact_fraction[0]))
-      std::printf("body on ground head %.3f  neck %.3f  trunk %.3f (share of the window)\n", m.body_contact_fraction[0],
-                  m.body_contact_fraction[1], m.body_contact_fraction[2]);
-    else
-      std::printf("body on ground %s\n",
-                  MetricText(m, "body_contact_fraction", m.body_contact_fraction[0], "%.3f").c_str());
     std::printf("complete phases in the window [%.3f, %.3f) s: count, mean (min-max) s\n", m.window_start_s,
                 m.window_end_s);
     for (int k = 0; k < salamander::kNumLimbs; ++k) {
@@ -223,9 +206,9 @@ std::string AnalyzeOne(const std::string& log, const Options& opt) {
       std::printf("\n");
     }
   }
-  const std::vector<std::string> changes = salamander::PaperModelDifferences(mp);
-  if (!changes.empty()) std::printf("model: %s\n", salamander::ModelLabel(mp, changes).c_str());
-  return salamander::WithModelKeys(salamander::MetricsToJson(m, c.samples.back().time_s, status, 0.0), mp, changes);
+  const salamander::ModelIdentity id = salamander::PaperModelIdentity(mp);
+  if (!id.changes.empty() || !id.compared) std::printf("model: %s\n", salamander::ModelLabel(id).c_str());
+  return salamander::WithModelKeys(salamander::MetricsToJson(m, c.samples.back().time_s, status, 0.0), id);
 }
 
 }  // namespace

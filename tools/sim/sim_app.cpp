@@ -227,7 +227,7 @@ Args Parse(int argc, char** argv, bool* done) {
 
 // The metrics part of the text summary. A metric that could not be measured prints its reason
 // (Metrics::undefined) instead of nan; in water the gait lines say they do not apply.
-void PrintMetricsText(const Metrics& m, bool on_ground) {
+void PrintMetricsText(const Metrics& m) {
   if (std::isfinite(m.speed_m_s))
     std::printf("distance %.4f m; speed %.4f m/s = %.3f body lengths/s (window %.2f-%.2f s, %d cycles)\n",
                 m.distance_m, m.speed_m_s, m.speed_bl_s, m.window_start_s, m.window_end_s, m.num_cycles);
@@ -237,31 +237,12 @@ void PrintMetricsText(const Metrics& m, bool on_ground) {
   std::printf("heading change %s; upright %s; forward %s\n",
               MetricText(m, "heading_change_deg", m.heading_change_deg, "%.1f deg").c_str(),
               m.upright ? "yes" : "no", m.forward ? "yes" : "no");
-  if (on_ground && m.has_gait) {
-    if (std::isfinite(m.duty_factor[0]))
-      std::printf("duty factor   lf %.3f  rf %.3f  lh %.3f  rh %.3f\n", m.duty_factor[0], m.duty_factor[1],
-                  m.duty_factor[2], m.duty_factor[3]);
-    else
-      std::printf("duty factor   %s\n", MetricText(m, "duty_factor", m.duty_factor[0], "%.3f").c_str());
-    if (std::isfinite(m.support_fraction[0]))
-      std::printf("feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
-                  m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
-    else
-      std::printf("feet down     %s\n", MetricText(m, "support_fraction", m.support_fraction[0], "%.3f").c_str());
-    if (std::isfinite(m.body_contact_fraction[0]))
-      std::printf("body on ground head %.3f  neck %.3f  trunk %.3f (share of the window)\n", m.body_contact_fraction[0],
-                  m.body_contact_fraction[1], m.body_contact_fraction[2]);
-    else
-      std::printf("body on ground %s\n",
-                  MetricText(m, "body_contact_fraction", m.body_contact_fraction[0], "%.3f").c_str());
-  } else {
-    std::printf("duty factor, feet down, stance and swing, body on ground: not applicable (in water)\n");
-  }
+  std::printf("%s", GaitLinesText(m).c_str());
   std::printf("muscle work %s; cost of transport %s\n", MetricText(m, "muscle_work_J", m.muscle_work_J, "%.4g J").c_str(),
               MetricText(m, "cost_of_transport", m.cost_of_transport, "%.4g").c_str());
 }
 
-void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
+void PrintSummary(const TrialResult& r, const Metrics& m) {
   std::printf("status: %s%s%s\n", r.status.c_str(), r.diagnosis.empty() ? "" : " — ", r.diagnosis.c_str());
   std::printf("simulated %.3f s in %.3f s wall: real-time factor %.2f (%lld integrator steps)\n",
               r.sim_time_s, r.wall_s, r.real_time_factor, static_cast<long long>(r.integrator.steps));
@@ -278,7 +259,7 @@ void PrintSummary(const TrialResult& r, const Metrics& m, bool on_ground) {
                 f.kinetic_energy_J);
   }
   if (!r.has_metrics) return;
-  PrintMetricsText(m, on_ground);
+  PrintMetricsText(m);
 }
 
 int Run(int argc, char** argv) {
@@ -398,7 +379,7 @@ int Run(int argc, char** argv) {
               << ", parameters with defaults:\n";
     std::istringstream ps(controller.ResolvedParamsYaml());
     for (std::string line; std::getline(ps, line);) std::cout << "#   " << line << "\n";
-    std::cout << "# model: " << model_path << ", " << ModelLabel(model, trial.model_changes) << "\n";
+    std::cout << "# model: " << model_path << ", " << ModelLabel(trial.model_identity) << "\n";
     if (a.model_sets.empty()) {
       std::ifstream mf(model_path);
       for (std::string line; std::getline(mf, line);) std::cout << "#   " << line << "\n";
@@ -437,8 +418,9 @@ int Run(int argc, char** argv) {
   if (!a.quiet) {
     std::printf("trial: %s (controller %s, seed %llu)\n%s", config_path.c_str(), controller.name().c_str(),
                 static_cast<unsigned long long>(cfg.sim.seed), r.sim_description.c_str());
-    PrintSummary(r, r.metrics, cfg.sim.environment == Environment::kGround);
-    if (!trial.model_changes.empty()) std::printf("model: %s\n", ModelLabel(model, trial.model_changes).c_str());
+    PrintSummary(r, r.metrics);
+    if (!trial.model_identity.changes.empty() || !trial.model_identity.compared)
+      std::printf("model: %s\n", ModelLabel(trial.model_identity).c_str());
   } else if (r.status != "ok") {
     std::fprintf(stderr, "salamander-sim: %s: %s\n", r.status.c_str(), r.diagnosis.c_str());
   }
@@ -446,7 +428,7 @@ int Run(int argc, char** argv) {
     Metrics m = r.metrics;
     if (!r.has_metrics) m = Metrics{};
     WriteFileAtomically(a.summary_json,
-                        WithModelKeys(MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor), model, trial.model_changes) + "\n",
+                        WithModelKeys(MetricsToJson(m, r.sim_time_s, r.status, r.real_time_factor), trial.model_identity) + "\n",
                         "--summary-json");
   }
   if (!a.timing_json.empty()) {

@@ -103,5 +103,9 @@ std::string MetricsToJson(const Metrics& m, double sim_time_s, const std::string
 /// e.g. "%.1f deg"), or, when it is not finite, "undefined (<reason>)" with the reason recorded
 /// for `key` (or for its metric: "stance_s" for "stance_s.lf"), or "not applicable (in water)".
 std::string MetricText(const Metrics& m, const std::string& key, double value, const char* format);
+/// The text summary's gait lines (duty factor, feet down, body on ground; reasons where
+/// undefined), or the one "not applicable (in water)" line: salamander-sim's and
+/// salamander-analyze's, one wording.
+std::string GaitLinesText(const Metrics& m);
 
 }  // namespace salamander

@@ -75,6 +75,9 @@ bool IsConfigPath(const std::string& spec);
 /// (colon-separated), the source tree's config/ (only when the library runs from its build
 /// tree), <prefix>/share/salamander/config. Never the current directory.
 std::vector<std::string> ConfigSearchPath();
+/// The project's own config folders of ConfigSearchPath(), without SALAMANDER_CONFIG_PATH's
+/// (where the paper's model, config/model/salamander.yaml, is looked for as the reference).
+std::vector<std::string> ProjectConfigDirs();
 
 /// Finds a config: a path (IsConfigPath) as written; a name as DIR/NAME.yaml, then
 /// DIR/trials/NAME.yaml for each DIR of ConfigSearchPath(). @throws std::runtime_error listing

@@ -18,6 +18,15 @@ namespace salamander {
 /// The paper's model, the default of TrialSpec::model (a config name).
 inline constexpr const char* kPaperModel = "model/salamander";
 
+/// A model's identity: the hash of its values and how it differs from the paper's model
+/// (config/model/salamander.yaml in the project's own config folders, never
+/// SALAMANDER_CONFIG_PATH's, so a user's file of that name cannot pose as the paper's).
+struct ModelIdentity {
+  std::string hash;                  ///< ModelHash
+  bool compared = false;             ///< false: the paper's model is not installed here
+  std::vector<std::string> changes;  ///< ModelDifferences' value names (ModelText's); empty: the paper's
+};
+
 /// What a host is given, as written by the user.
 struct TrialSpec {
   std::string config;                     ///< trial name or path (FindConfigFile)
@@ -34,9 +43,8 @@ struct ResolvedTrial {
   std::string config_path;
   ModelParams model;
   std::string model_path;
-  /// The model's keys (ModelText's) that differ from the paper's model
-  /// (config/model/salamander.yaml): empty for the paper's model, else a variant.
-  std::vector<std::string> model_changes;
+  /// The model against the paper's (PaperModelIdentity).
+  ModelIdentity model_identity;
   /// Sentences a host should show (a file of a config's name in the current directory that is
   /// not used, FindConfigFile).
   std::vector<std::string> notes;
@@ -48,14 +56,16 @@ struct ResolvedTrial {
 /// @throws ConfigError (file:line, or the argument), std::runtime_error for a config not found.
 ResolvedTrial ResolveTrial(const TrialSpec& spec);
 
-/// The keys of `model` that differ from the paper's model (ModelDifferences against kPaperModel).
-std::vector<std::string> PaperModelDifferences(const ModelParams& model);
-/// "the paper's model (hash H)" or "a variant of the paper's model: N values changed (k1, k2,
-/// ...), hash H": results of a variant are never labelled as the paper's.
-std::string ModelLabel(const ModelParams& model, const std::vector<std::string>& changes);
-/// A summary JSON object with the model's identity appended: "model" (ModelHash) and
-/// "model_variant" (the number of values that differ from the paper's model; 0 for it).
-std::string WithModelKeys(std::string json, const ModelParams& model, const std::vector<std::string>& changes);
+/// `model` against the paper's model. Never throws for a missing paper model (compared false).
+ModelIdentity PaperModelIdentity(const ModelParams& model);
+/// "the paper's model (hash H)", "a variant of the paper's model: N values changed (k1, k2,
+/// ...), hash H", or "model hash H (the paper's model is not installed here: not compared)":
+/// results of a variant are never labelled as the paper's.
+std::string ModelLabel(const ModelIdentity& id);
+/// A summary JSON object with the model's identity appended: "model" (the hash) and
+/// "model_variant" (the number of values that differ from the paper's model; 0 for it; null
+/// when it could not be compared).
+std::string WithModelKeys(std::string json, const ModelIdentity& id);
 
 /// What a controller is told for this trial: the model's muscle and joint names, the control
 /// step and the seed of `config`.

@@ -590,4 +590,32 @@ std::string MetricText(const Metrics& m, const std::string& key, double value, c
   return "undefined (not finite)";
 }
 
+std::string GaitLinesText(const Metrics& m) {
+  if (!m.has_gait) return "duty factor, feet down, stance and swing, body on ground: not applicable (in water)\n";
+  char buf[256];
+  std::string out;
+  if (std::isfinite(m.duty_factor[0])) {
+    std::snprintf(buf, sizeof buf, "duty factor   lf %.3f  rf %.3f  lh %.3f  rh %.3f\n", m.duty_factor[0],
+                  m.duty_factor[1], m.duty_factor[2], m.duty_factor[3]);
+    out += buf;
+  } else {
+    out += "duty factor   " + MetricText(m, "duty_factor", m.duty_factor[0], "%.3f") + "\n";
+  }
+  if (std::isfinite(m.support_fraction[0])) {
+    std::snprintf(buf, sizeof buf, "feet down     0: %.3f  1: %.3f  2: %.3f  3: %.3f  4: %.3f\n", m.support_fraction[0],
+                  m.support_fraction[1], m.support_fraction[2], m.support_fraction[3], m.support_fraction[4]);
+    out += buf;
+  } else {
+    out += "feet down     " + MetricText(m, "support_fraction", m.support_fraction[0], "%.3f") + "\n";
+  }
+  if (std::isfinite(m.body_contact_fraction[0])) {
+    std::snprintf(buf, sizeof buf, "body on ground head %.3f  neck %.3f  trunk %.3f (share of the window)\n",
+                  m.body_contact_fraction[0], m.body_contact_fraction[1], m.body_contact_fraction[2]);
+    out += buf;
+  } else {
+    out += "body on ground " + MetricText(m, "body_contact_fraction", m.body_contact_fraction[0], "%.3f") + "\n";
+  }
+  return out;
+}
+
 }  // namespace salamander

@@ -349,6 +349,12 @@ std::vector<std::string> ConfigSearchPath() {
     for (std::string d; std::getline(ss, d, ':');)
       if (!d.empty()) dirs.push_back(d);
   }
+  for (const std::string& d : ProjectConfigDirs()) dirs.push_back(d);
+  return dirs;
+}
+
+std::vector<std::string> ProjectConfigDirs() {
+  std::vector<std::string> dirs;
   const std::string lib = ThisLibrary();
   const std::string src = SALAMANDER_SOURCE_CONFIG_DIR;
   // The source tree's config counts only for a library running from its build tree.

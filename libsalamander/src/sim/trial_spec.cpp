@@ -1,5 +1,7 @@
 #include "salamander/trial_spec.hpp"
 
+#include "core/paths.hpp"
+
 
 namespace salamander {
 
@@ -21,16 +23,31 @@ ResolvedTrial ResolveTrial(const TrialSpec& spec) {
   ConfigNode model_root = ConfigNode::LoadFile(t.model_path);
   ApplySetArguments(model_root, spec.model_sets, "--model-set");
   t.model = LoadModel(model_root);
-  t.model_changes = PaperModelDifferences(t.model);
+  t.model_identity = PaperModelIdentity(t.model);
   return t;
 }
 
-std::vector<std::string> PaperModelDifferences(const ModelParams& model) {
-  return ModelDifferences(model, LoadModelFile(FindConfigFile(kPaperModel)));
+ModelIdentity PaperModelIdentity(const ModelParams& model) {
+  ModelIdentity id;
+  id.hash = ModelHash(model);
+  for (const std::string& d : ProjectConfigDirs()) {
+    const std::string path = d + "/" + kPaperModel + ".yaml";
+    if (!internal::IsFile(path)) continue;
+    try {
+      id.changes = ModelDifferences(model, LoadModelFile(path));
+      id.compared = true;
+    } catch (const std::exception&) {
+      continue;  // an unreadable copy: the next folder's, else not compared
+    }
+    break;
+  }
+  return id;
 }
 
-std::string ModelLabel(const ModelParams& model, const std::vector<std::string>& changes) {
-  const std::string hash = ModelHash(model);
+std::string ModelLabel(const ModelIdentity& id) {
+  const std::string& hash = id.hash;
+  const std::vector<std::string>& changes = id.changes;
+  if (!id.compared) return "model hash " + hash + " (the paper's model is not installed here: not compared)";
   if (changes.empty()) return "the paper's model (hash " + hash + ")";
   std::string keys;
   for (size_t i = 0; i < changes.size() && i < 5; ++i) keys += (i ? ", " : "") + changes[i];
@@ -39,13 +56,13 @@ std::string ModelLabel(const ModelParams& model, const std::vector<std::string>&
          (changes.size() == 1 ? "" : "s") + " changed (" + keys + "), hash " + hash;
 }
 
-std::string WithModelKeys(std::string json, const ModelParams& model, const std::vector<std::string>& changes) {
+std::string WithModelKeys(std::string json, const ModelIdentity& id) {
   const size_t close = json.rfind('}');
   if (close == std::string::npos) return json;
   size_t end = close;
   while (end > 0 && (json[end - 1] == '\n' || json[end - 1] == ' ')) --end;
-  return json.substr(0, end) + ",\n  \"model\": \"" + ModelHash(model) + "\",\n  \"model_variant\": " +
-         std::to_string(changes.size()) + "\n" + json.substr(close);
+  return json.substr(0, end) + ",\n  \"model\": \"" + id.hash + "\",\n  \"model_variant\": " +
+         (id.compared ? std::to_string(id.changes.size()) : std::string("null")) + "\n" + json.substr(close);
 }
 
 ControllerSetup ControllerSetupFor(const TrialConfig& config) {
