@@ -17,9 +17,8 @@ struct RunResult {
   std::string out;  // stdout and stderr
 };
 
-inline RunResult Sim(const std::string& args) {
-  const std::string cmd = "env -u SALAMANDER_PLUGIN_PATH -u SALAMANDER_CONFIG_PATH " +
-                          Quote(SALAMANDER_SIM_EXE) + " " + args + " 2>&1";
+// Runs a shell command line; its exit code (128 + signal when killed) and its output.
+inline RunResult RunCommand(const std::string& cmd) {
   RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) {
@@ -32,6 +31,11 @@ inline RunResult Sim(const std::string& args) {
   const int status = pclose(p);
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+inline RunResult Sim(const std::string& args) {
+  return RunCommand("env -u SALAMANDER_PLUGIN_PATH -u SALAMANDER_CONFIG_PATH " + Quote(SALAMANDER_SIM_EXE) + " " +
+                    args + " 2>&1");
 }
 
 // A fresh path in the test's work directory.

@@ -28,6 +28,7 @@ namespace {
 
 using namespace salamander;
 using salamander::testing_util::Quote;
+using salamander::testing_util::RunCommand;
 using salamander::testing_util::RunResult;
 
 const bool kEnvCleared = [] {
@@ -66,20 +67,8 @@ void Copy(const std::string& from, const std::string& to) {
 // salamander-sim run from `cwd`, with `env` ("NAME=value ...", may be empty) and the search
 // path variables otherwise removed; stdout and stderr together.
 RunResult SimIn(const std::string& cwd, const std::string& env, const std::string& args) {
-  const std::string cmd = "cd " + Quote(cwd) + " && env -u SALAMANDER_PLUGIN_PATH -u SALAMANDER_CONFIG_PATH " + env +
-                          " " + Quote(SALAMANDER_SIM_EXE) + " " + args + " 2>&1";
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) {
-    ADD_FAILURE() << "cannot run " << cmd;
-    return r;
-  }
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
+  return RunCommand("cd " + Quote(cwd) + " && env -u SALAMANDER_PLUGIN_PATH -u SALAMANDER_CONFIG_PATH " + env + " " +
+                    Quote(SALAMANDER_SIM_EXE) + " " + args + " 2>&1");
 }
 
 struct ScopedCwd {

@@ -51,6 +51,7 @@ bool Contains(const std::string& s, const std::string& part) { return s.find(par
                                               << "\nin\n  " << (haystack)
 
 using salamander::testing_util::Quote;
+using salamander::testing_util::RunCommand;
 using salamander::testing_util::RunResult;
 using salamander::testing_util::Sim;
 using salamander::testing_util::WorkFile;
@@ -371,12 +372,9 @@ TEST(ModelSet, AVariantIsLabelledAndAnalysedWithItsOwnValues) {
   // salamander-analyze takes the variant from the log: the same numbers and the same label.
   const std::string analyze = std::string("env -u SALAMANDER_CONFIG_PATH ") + Quote(SALAMANDER_ANALYZE_EXE) + " " +
                               Quote(log) + " --json " + Quote(analysed) + " 2>&1";
-  FILE* p = popen(analyze.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  ASSERT_EQ(pclose(p), 0) << out;
+  const RunResult ar = RunCommand(analyze);
+  ASSERT_EQ(ar.rc, 0) << ar.out;
+  const std::string& out = ar.out;
   EXPECT_CONTAINS(out, "model: a variant of the paper's model: 1 value changed (foot_friction), hash " + jv["model"].str);
   const Json ja = ParseJsonFile(analysed);
   EXPECT_EQ(ja["model"].str, jv["model"].str);
@@ -397,7 +395,8 @@ TEST(ModelSet, AVariantIsLabelledAndAnalysedWithItsOwnValues) {
   const std::string cmd = "env -u SALAMANDER_PLUGIN_PATH SALAMANDER_CONFIG_PATH=" + Quote(dir) + " " +
                           Quote(SALAMANDER_SIM_EXE) + " --config walking --duration 0.05 --quiet --summary-json " +
                           Quote(poser) + " 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const RunResult pr = RunCommand(cmd);
+  ASSERT_EQ(pr.rc, 0) << cmd << "\n" << pr.out;
   const Json jposer = ParseJsonFile(poser);
   EXPECT_EQ(jposer["model_variant"].num, 1);
   EXPECT_EQ(jposer["model"].str, jv["model"].str);  // the same values as --model-set's variant
