@@ -4,6 +4,8 @@
 // salamander-sim (exit 2, the --log still readable).
 #include <gtest/gtest.h>
 
+#include "config_catch.hpp"
+
 #include "sim_runner.hpp"
 #include <signal.h>
 #include <fcntl.h>
@@ -58,6 +60,8 @@ bool Contains(const std::string& s, const std::string& part) { return s.find(par
   EXPECT_TRUE(Contains((haystack), (needle))) << "expected to find\n  " << (needle)        \
                                               << "\nin\n  " << (haystack)
 
+using salamander::testing_util::What;
+
 ControllerSetup ModelSetup() {
   ControllerSetup s;
   s.muscle_names = MuscleNames();
@@ -75,20 +79,6 @@ Sensors SensorsAt(double t) {
   return s;
 }
 
-// Runs f, which must throw E; returns what() ("" if it did not throw E).
-template <class E>
-std::string What(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected another exception type, got: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "nothing was thrown";
-  return "";
-}
 
 std::string Load(const std::string& path) {
   return What<PluginError>([&] { PluginController c(path, nullptr, ModelSetup()); });

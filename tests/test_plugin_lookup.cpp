@@ -5,6 +5,8 @@
 // declarations checked on loading, and plugin-supplied text escaped before it is kept or printed.
 #include <gtest/gtest.h>
 
+#include "config_catch.hpp"
+
 #include "sim_runner.hpp"
 
 #include <cstdlib>
@@ -28,6 +30,7 @@ namespace {
 
 using namespace salamander;
 using salamander::testing_util::Quote;
+using salamander::testing_util::What;
 using salamander::testing_util::RunCommand;
 using salamander::testing_util::RunResult;
 
@@ -85,19 +88,6 @@ struct ScopedEnv {
   const char* name_;
 };
 
-template <class E>
-std::string What(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected another exception type, got: " << e.what();
-    return "";
-  }
-  ADD_FAILURE() << "nothing was thrown";
-  return "";
-}
 
 ControllerSetup ModelSetup() {
   ControllerSetup s;
